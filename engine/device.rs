@@ -1,0 +1,286 @@
+//! The logical device: which GPU we use, its queue, its memory allocator, one-shot command
+//! submission and debug names.
+//!
+//! Every other engine object holds an `Arc<Device>`, so the device is destroyed last, after
+//! every buffer, image and pipeline made from it.
+
+use std::ffi::CString;
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use crate::error::{Error, Result, VkContext};
+use crate::instance::{Instance, Validation};
+
+/// How to choose the device.
+#[derive(Clone, Debug, Default)]
+pub struct DeviceConfig {
+    /// A name fragment (case-insensitive, `lavapipe` also matches `llvmpipe`) or an index
+    /// from the list parvo prints. `None`: `PARVO_DEVICE`, else the best device by type
+    /// (discrete GPU, then integrated, then virtual, then CPU such as lavapipe).
+    pub device: Option<String>,
+    /// Whether to load the validation layer.
+    pub validation: Option<Validation>,
+    /// Print the chosen device on stderr (lessons do; tests stay quiet).
+    pub quiet: bool,
+}
+
+/// The chosen physical device and the logical device made from it.
+pub struct Device {
+    /// The instance; held so it outlives the device.
+    pub instance: Arc<Instance>,
+    /// The physical device (the GPU or lavapipe).
+    pub physical: vk::PhysicalDevice,
+    /// The logical device and its function table.
+    pub raw: ash::Device,
+    /// The one queue parvo uses, for graphics, compute and transfer.
+    pub queue: vk::Queue,
+    /// Its family index.
+    pub queue_family: u32,
+    /// Name, limits and type of the physical device.
+    pub properties: vk::PhysicalDeviceProperties,
+    /// Whether `samplerAnisotropy` is enabled.
+    pub anisotropy_supported: bool,
+    debug_utils: Option<ash::ext::debug_utils::Device>,
+    // Dropped by hand in `Drop`, before the device it allocates from.
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+}
+
+/// A short description of a physical device for listings and error messages.
+fn describe(props: &vk::PhysicalDeviceProperties) -> String {
+    let name = props.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+    let kind = match props.device_type {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU",
+        _ => "other",
+    };
+    format!(
+        "{name} ({kind}, Vulkan {}.{})",
+        vk::api_version_major(props.api_version),
+        vk::api_version_minor(props.api_version)
+    )
+}
+
+impl Device {
+    /// Creates the instance and the device, following `config`.
+    pub fn new(config: &DeviceConfig) -> Result<Arc<Self>> {
+        let instance = Arc::new(Instance::new(config.validation.unwrap_or(Validation::Auto))?);
+        // SAFETY: plain query on a live instance.
+        let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        let candidates: Vec<(usize, vk::PhysicalDevice, vk::PhysicalDeviceProperties, u32)> = physicals
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &pd)| {
+                // SAFETY: `pd` came from this instance.
+                let props = unsafe { instance.raw.get_physical_device_properties(pd) };
+                // SAFETY: as above.
+                let families = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
+                let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+                let family = families.iter().position(|f| f.queue_flags.contains(wanted))?;
+                (props.api_version >= vk::API_VERSION_1_3).then_some((i, pd, props, family as u32))
+            })
+            .collect();
+        let listing = physicals
+            .iter()
+            .enumerate()
+            // SAFETY: `pd` came from this instance.
+            .map(|(i, &pd)| format!("{i}: {}", describe(&unsafe { instance.raw.get_physical_device_properties(pd) })))
+            .collect::<Vec<_>>()
+            .join(", ");
+        if candidates.is_empty() {
+            return Err(Error::NoDevice(if physicals.is_empty() {
+                "the Vulkan loader found no device".into()
+            } else {
+                format!("none of [{listing}] offers Vulkan 1.3 with a graphics+compute queue")
+            }));
+        }
+
+        let wanted = config.device.clone().or_else(|| std::env::var("PARVO_DEVICE").ok()).filter(|s| !s.is_empty());
+        let chosen = match &wanted {
+            Some(w) => {
+                let needle = w.to_lowercase().replace("lavapipe", "llvmpipe");
+                candidates.iter().find(|(i, _, p, _)| {
+                    needle.parse::<usize>().ok() == Some(*i) || describe(p).to_lowercase().contains(&needle)
+                })
+            }
+            None => candidates.iter().min_by_key(|(_, _, p, _)| match p.device_type {
+                vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+                vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+                vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+                vk::PhysicalDeviceType::CPU => 3,
+                _ => 4,
+            }),
+        };
+        let Some(&(_, physical, properties, queue_family)) = chosen else {
+            return Err(Error::DeviceNotFound { wanted: wanted.unwrap_or_default(), available: listing });
+        };
+        if !config.quiet {
+            eprintln!(
+                "parvo: using {} (validation {})",
+                describe(&properties),
+                if instance.validation_on() { "on" } else { "off" }
+            );
+        }
+
+        // SAFETY: `physical` came from this instance.
+        let supported = unsafe { instance.raw.get_physical_device_features(physical) };
+        let anisotropy_supported = supported.sampler_anisotropy == vk::TRUE;
+        let features = vk::PhysicalDeviceFeatures::default()
+            .sampler_anisotropy(anisotropy_supported)
+            .fill_mode_non_solid(supported.fill_mode_non_solid == vk::TRUE);
+        // Dynamic rendering (no VkRenderPass/VkFramebuffer objects) and synchronization2
+        // (one readable barrier struct) are core in Vulkan 1.3 and keep lessons short.
+        let mut v13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let priorities = [1.0f32];
+        let queue_info =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_features(&features)
+            .push_next(&mut v13);
+        // SAFETY: `info` points at locals that outlive the call.
+        let raw = unsafe { instance.raw.create_device(physical, &info, None) }.vk("vkCreateDevice")?;
+        // SAFETY: queue 0 of a family we created.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+
+        let allocator = match Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        }) {
+            Ok(a) => a,
+            Err(source) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { raw.destroy_device(None) };
+                return Err(Error::Allocation { what: "the allocator".into(), source });
+            }
+        };
+        let debug_utils =
+            instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+        Ok(Arc::new(Device {
+            instance,
+            physical,
+            raw,
+            queue,
+            queue_family,
+            properties,
+            anisotropy_supported,
+            debug_utils,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+        }))
+    }
+
+    /// The device's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
+    pub fn name(&self) -> String {
+        self.properties.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default()
+    }
+
+    /// Whether this is a CPU implementation such as lavapipe.
+    pub fn is_cpu(&self) -> bool {
+        self.properties.device_type == vk::PhysicalDeviceType::CPU
+    }
+
+    /// The device's limits (precision bits, maximum sizes, timestamp period...).
+    pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
+        &self.properties.limits
+    }
+
+    /// Locks the memory allocator.
+    pub fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        // A panic while the lock was held leaves the allocator usable; take it anyway.
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Gives `handle` a name that validation messages and RenderDoc show.
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let (Some(du), Ok(name)) = (&self.debug_utils, CString::new(name)) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+        // SAFETY: `handle` belongs to this device; naming is best-effort, so errors are ignored.
+        let _ = unsafe { du.set_debug_utils_object_name(&info) };
+    }
+
+    /// Format properties, to check filtering, blit and attachment support before use.
+    pub fn format_properties(&self, format: vk::Format) -> vk::FormatProperties {
+        // SAFETY: plain query on our physical device.
+        unsafe { self.instance.raw.get_physical_device_format_properties(self.physical, format) }
+    }
+
+    /// Records commands with `record`, submits them, and waits until the GPU has finished.
+    ///
+    /// Teaching code favours this simple pattern (one command buffer, one fence, wait) over
+    /// frames in flight: every lesson renders a fixed set of images and reads them back.
+    pub fn submit_once<T>(&self, what: &str, record: impl FnOnce(vk::CommandBuffer) -> Result<T>) -> Result<T> {
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(self.queue_family)
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        // SAFETY: plain creation; destroyed below on every path.
+        let pool =
+            unsafe { self.raw.create_command_pool(&pool_info, None) }.vk(format!("vkCreateCommandPool({what})"))?;
+        let result = self.record_and_wait(pool, what, record);
+        // SAFETY: `record_and_wait` waited for the GPU (or never submitted), so the buffer is idle.
+        unsafe { self.raw.destroy_command_pool(pool, None) };
+        result
+    }
+
+    fn record_and_wait<T>(
+        &self,
+        pool: vk::CommandPool,
+        what: &str,
+        record: impl FnOnce(vk::CommandBuffer) -> Result<T>,
+    ) -> Result<T> {
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool is ours; the buffer is freed with the pool.
+        let cmd =
+            unsafe { self.raw.allocate_command_buffers(&alloc) }.vk(format!("vkAllocateCommandBuffers({what})"))?[0];
+        self.set_name(cmd, what);
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: a fresh command buffer.
+        unsafe { self.raw.begin_command_buffer(cmd, &begin) }.vk(format!("vkBeginCommandBuffer({what})"))?;
+        let value = record(cmd)?;
+        // SAFETY: recording started above.
+        unsafe { self.raw.end_command_buffer(cmd) }.vk(format!("vkEndCommandBuffer({what})"))?;
+
+        // SAFETY: plain creation; destroyed below.
+        let fence = unsafe { self.raw.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
+        let cmds = [cmd];
+        let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+        // SAFETY: the command buffer is fully recorded; the fence is unsignalled.
+        let submitted =
+            unsafe { self.raw.queue_submit(self.queue, &submit, fence) }.vk(format!("vkQueueSubmit({what})"));
+        // SAFETY: waiting on our own fence.
+        let waited = submitted.and_then(|_| {
+            unsafe { self.raw.wait_for_fences(&[fence], true, u64::MAX) }.vk(format!("vkWaitForFences({what})"))
+        });
+        // SAFETY: the GPU is done with it (or it was never submitted).
+        unsafe { self.raw.destroy_fence(fence, None) };
+        waited.map(|_| value)
+    }
+
+    /// Waits until the device is idle.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: plain call on our device.
+        unsafe { self.raw.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every object made from the device holds an Arc<Device>, so all are gone; the
+        // allocator frees its memory blocks before the device that owns them is destroyed.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The Vulkan instance: the loader, the validation layer and the debug messenger.
+//!
+//! Validation is on whenever `VK_LAYER_KHRONOS_validation` is installed, with synchronization
+//! validation (it catches missing or wrong barriers, the most common Vulkan mistake). Every
+//! error or warning the layer reports is printed and counted; [`Instance::validation_counts`]
+//! lets a lesson or test fail on any of them.
+
+use std::ffi::{c_void, CStr};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::error::{Error, Result, VkContext};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// Whether to load the validation layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Validation {
+    /// On if installed (the default for lessons); `PARVO_VALIDATION=0` turns it off,
+    /// `PARVO_VALIDATION=1` makes it required.
+    Auto,
+    /// Fail with [`Error::NoValidationLayer`] if the layer is missing (tests use this).
+    Required,
+    /// Never load it (benchmarks, to measure the driver and not the layer).
+    Off,
+}
+
+impl Validation {
+    /// Applies the `PARVO_VALIDATION` environment variable to `Auto`.
+    pub fn from_env(self) -> Self {
+        match (self, std::env::var("PARVO_VALIDATION").ok().as_deref()) {
+            (Validation::Auto, Some("0")) => Validation::Off,
+            (Validation::Auto, Some("1")) => Validation::Required,
+            (v, _) => v,
+        }
+    }
+}
+
+/// Errors and warnings reported by the validation layer so far.
+#[derive(Debug, Default)]
+pub struct ValidationCounters {
+    errors: AtomicU32,
+    warnings: AtomicU32,
+}
+
+/// The loaded Vulkan library and the `VkInstance`, with the debug messenger if validation is on.
+pub struct Instance {
+    /// The function loader (keeps `libvulkan.so.1` open).
+    pub entry: ash::Entry,
+    /// The instance and its function table.
+    pub raw: ash::Instance,
+    /// `VK_EXT_debug_utils` functions, present when the extension is available.
+    pub debug_utils: Option<ash::ext::debug_utils::Instance>,
+    messenger: vk::DebugUtilsMessengerEXT,
+    validation_on: bool,
+    // The messenger's callback reads this through a raw pointer: it must outlive the messenger,
+    // which `Drop` destroys first.
+    counters: Arc<ValidationCounters>,
+}
+
+impl Instance {
+    /// Loads Vulkan and creates an instance for Vulkan 1.3.
+    pub fn new(validation: Validation) -> Result<Self> {
+        // SAFETY: loading the system Vulkan loader runs its initialisers; we trust libvulkan1.
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
+
+        // SAFETY: plain query with no pointers of ours.
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
+        let have_layer = layers.iter().any(|l| l.layer_name_as_c_str().ok() == Some(VALIDATION_LAYER));
+        let validation_on = match validation.from_env() {
+            Validation::Off => false,
+            Validation::Auto => have_layer,
+            Validation::Required if have_layer => true,
+            Validation::Required => return Err(Error::NoValidationLayer),
+        };
+        // SAFETY: plain query.
+        let exts = unsafe { entry.enumerate_instance_extension_properties(None) }
+            .vk("vkEnumerateInstanceExtensionProperties")?;
+        let have_debug_utils =
+            exts.iter().any(|e| e.extension_name_as_c_str().ok() == Some(ash::ext::debug_utils::NAME));
+
+        let app = vk::ApplicationInfo::default()
+            .application_name(c"parvo")
+            .engine_name(c"parvo")
+            .api_version(vk::API_VERSION_1_3);
+        let layer_names = if validation_on { vec![VALIDATION_LAYER.as_ptr()] } else { Vec::new() };
+        let ext_names = if have_debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { Vec::new() };
+
+        let counters = Arc::new(ValidationCounters::default());
+        let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+            .message_severity(
+                vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+            )
+            .message_type(
+                vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                    | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                    | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+            )
+            .pfn_user_callback(Some(debug_callback))
+            .user_data(Arc::as_ptr(&counters) as *mut c_void);
+        // Synchronization validation checks every read and write against the barriers we
+        // recorded; without it, a missing barrier usually "works" on lavapipe and breaks on a GPU.
+        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+
+        let mut info = vk::InstanceCreateInfo::default()
+            .application_info(&app)
+            .enabled_layer_names(&layer_names)
+            .enabled_extension_names(&ext_names);
+        if validation_on {
+            info = info.push_next(&mut features);
+        }
+        if validation_on && have_debug_utils {
+            // Chained here too, so messages from vkCreateInstance itself are counted.
+            info = info.push_next(&mut messenger_info);
+        }
+        // SAFETY: every pointer in `info` refers to locals that outlive this call.
+        let raw = unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
+            vk::Result::ERROR_INCOMPATIBLE_DRIVER => {
+                Error::NoDevice("the Vulkan loader found no driver (ERROR_INCOMPATIBLE_DRIVER)".into())
+            }
+            result => Error::Vulkan { call: "vkCreateInstance".into(), result },
+        })?;
+
+        let debug_utils = have_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &raw));
+        let messenger = match (&debug_utils, validation_on) {
+            // SAFETY: `messenger_info` points at `counters`, which this Instance keeps alive
+            // until after the messenger is destroyed in `Drop`.
+            (Some(du), true) => match unsafe { du.create_debug_utils_messenger(&messenger_info, None) } {
+                Ok(m) => m,
+                Err(result) => {
+                    // SAFETY: nothing else was created from the instance yet.
+                    unsafe { raw.destroy_instance(None) };
+                    return Err(Error::Vulkan { call: "vkCreateDebugUtilsMessengerEXT".into(), result });
+                }
+            },
+            _ => vk::DebugUtilsMessengerEXT::null(),
+        };
+        Ok(Instance { entry, raw, debug_utils, messenger, validation_on, counters })
+    }
+
+    /// Whether the validation layer is loaded.
+    pub fn validation_on(&self) -> bool {
+        self.validation_on
+    }
+
+    /// `(errors, warnings)` reported by the validation layer so far.
+    pub fn validation_counts(&self) -> (u32, u32) {
+        (self.counters.errors.load(Ordering::SeqCst), self.counters.warnings.load(Ordering::SeqCst))
+    }
+
+    /// `Err(Error::Validation)` if any error or warning was reported.
+    pub fn check_validation(&self) -> Result<()> {
+        match self.validation_counts() {
+            (0, 0) => Ok(()),
+            (errors, warnings) => Err(Error::Validation { errors, warnings }),
+        }
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the Device (which holds an Arc<Instance>) is gone, so no child object remains;
+        // the messenger goes before the instance that created it.
+        unsafe {
+            if let (Some(du), false) = (&self.debug_utils, self.messenger == vk::DebugUtilsMessengerEXT::null()) {
+                du.destroy_debug_utils_messenger(self.messenger, None);
+            }
+            self.raw.destroy_instance(None);
+        }
+    }
+}
+
+/// Prints every warning and error from the validation layer and counts it.
+unsafe extern "system" fn debug_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: `user` is the `Arc<ValidationCounters>` pointer the Instance keeps alive; `data`
+    // is valid for the duration of the callback, as the spec guarantees.
+    let (counters, message) = unsafe {
+        let counters = &*(user as *const ValidationCounters);
+        let message = if data.is_null() || (*data).p_message.is_null() {
+            "(no message)".into()
+        } else {
+            CStr::from_ptr((*data).p_message).to_string_lossy()
+        };
+        (counters, message)
+    };
+    let label = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        counters.errors.fetch_add(1, Ordering::SeqCst);
+        "error"
+    } else {
+        counters.warnings.fetch_add(1, Ordering::SeqCst);
+        "warning"
+    };
+    eprintln!("[vulkan validation {label}] {message}");
+    vk::FALSE
+}

@@ -1,0 +1,65 @@
+//! What every lesson shares: command-line options, opening the device, writing PNGs safely
+//! and turning any error (or validation message) into a clear message and exit status 1.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use crate::device::{Device, DeviceConfig};
+use crate::error::{Error, Result};
+
+/// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
+#[derive(Clone, Debug, clap::Args)]
+pub struct CommonArgs {
+    /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
+    /// Default: the PARVO_DEVICE environment variable, else the best device found
+    /// (discrete GPU, integrated GPU, then CPU).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub device: Option<String>,
+    /// Folder the output images are written to.
+    #[arg(long, default_value = "out", value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+impl CommonArgs {
+    /// Opens the chosen device (validation on whenever the layer is installed).
+    pub fn open_device(&self) -> Result<Arc<Device>> {
+        Device::new(&DeviceConfig { device: self.device.clone(), ..Default::default() })
+    }
+}
+
+/// Runs a lesson's body; prints an error as `error: ...` and exits with status 1.
+pub fn main(body: impl FnOnce() -> Result<()>) -> ExitCode {
+    match body() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Fails if the validation layer reported anything on `device` (lessons call this last).
+pub fn finish(device: &Device) -> Result<()> {
+    device.instance.check_validation()
+}
+
+/// Writes `img` as a PNG, creating the folder. It writes a temporary file first and renames
+/// it, so a crash or a full disk never leaves a half-written PNG under the final name.
+pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            action: "cannot create folder",
+            path: dir.into(),
+            source,
+        })?;
+    }
+    let tmp = path.with_extension("png.partial");
+    img.save_with_format(&tmp, image::ImageFormat::Png).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Image { path: path.into(), message: format!("cannot write PNG: {e}") }
+    })?;
+    std::fs::rename(&tmp, path).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
+    println!("wrote {}", path.display());
+    Ok(())
+}

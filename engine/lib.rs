@@ -1,0 +1,41 @@
+//! # parvo: a low-level Vulkan teaching engine
+//!
+//! *Multum in parvo*, "much in little", is where the MIP in mipmap comes from. parvo is the
+//! engine behind a set of numbered lessons (`samples/`) on textures, filtering, mipmaps,
+//! normal mapping and OBJ import. Lessons render headlessly to PNG files, so they run on any
+//! Linux machine with Mesa's lavapipe software driver, and screenshot tests check them.
+//!
+//! The engine hides what is not the lesson's topic: instance and device creation
+//! ([`Device`]), memory ([`Buffer`], [`Image`] through gpu-allocator), uploads
+//! ([`texture::upload`]), render targets and readback ([`OffscreenTarget`]), GPU timing
+//! ([`GpuTimer`]). Every owner frees its Vulkan objects in `Drop` and holds an `Arc<Device>`,
+//! so the device is destroyed last.
+
+#![warn(missing_docs)]
+
+pub mod buffer;
+pub mod commands;
+pub mod descriptors;
+pub mod device;
+pub mod error;
+pub mod image;
+pub mod instance;
+pub mod lesson;
+pub mod offscreen;
+pub mod pipeline;
+pub mod sampler;
+pub mod shaders;
+pub mod texture;
+pub mod timer;
+
+pub use ash::vk;
+pub use buffer::{Buffer, MemoryLocation};
+pub use descriptors::{Binding, DescriptorSet};
+pub use device::{Device, DeviceConfig};
+pub use error::{Error, Result};
+pub use image::{Image, ImageDesc};
+pub use instance::Validation;
+pub use offscreen::OffscreenTarget;
+pub use pipeline::{ComputePipeline, GraphicsDesc, GraphicsPipeline};
+pub use sampler::{Sampler, SamplerDesc};
+pub use timer::GpuTimer;

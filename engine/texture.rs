@@ -1,0 +1,151 @@
+//! Loading image files and uploading texel data into sampled images.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::buffer::{Buffer, MemoryLocation};
+use crate::device::Device;
+use crate::error::{Error, Result};
+use crate::image::{texel_size, Image, ImageDesc};
+
+/// Decodes an image file (PNG, JPEG) to 8-bit RGBA, with an error that names the file.
+pub fn load_rgba8(path: &Path) -> Result<image::RgbaImage> {
+    let bytes =
+        std::fs::read(path).map_err(|source| Error::Io { action: "cannot read image", path: path.into(), source })?;
+    let img = image::load_from_memory(&bytes).map_err(|e| Error::Image {
+        path: path.into(),
+        message: format!("cannot decode it ({e}); is it a complete PNG or JPEG file?"),
+    })?;
+    Ok(img.to_rgba8())
+}
+
+/// Decodes an image file to 8-bit grey (for height maps), with an error that names the file.
+pub fn load_luma8(path: &Path) -> Result<image::GrayImage> {
+    let bytes =
+        std::fs::read(path).map_err(|source| Error::Io { action: "cannot read image", path: path.into(), source })?;
+    let img = image::load_from_memory(&bytes).map_err(|e| Error::Image {
+        path: path.into(),
+        message: format!("cannot decode it ({e}); is it a complete PNG or JPEG file?"),
+    })?;
+    Ok(img.to_luma8())
+}
+
+/// Creates a sampled image and uploads `levels[i]` (tightly packed texels) into mip level `i`;
+/// the image ends in `SHADER_READ_ONLY_OPTIMAL`. `desc.mip_levels` must equal `levels.len()`,
+/// unless `levels` holds only level 0 and the caller fills the rest (e.g. by blits) itself,
+/// in which case the image is left in `TRANSFER_DST_OPTIMAL` for levels 1.. and level 0 in
+/// `TRANSFER_DST_OPTIMAL` as well.
+pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Result<Image> {
+    let texel = texel_size(desc.format).ok_or_else(|| {
+        Error::invalid(
+            format!("format of texture {}", desc.name),
+            format!("{:?} cannot be uploaded by parvo", desc.format),
+        )
+    })?;
+    desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
+    let complete = levels.len() as u32 == desc.mip_levels;
+    if levels.is_empty() || (!complete && levels.len() != 1) {
+        return Err(Error::invalid(
+            format!("mip data of texture {}", desc.name),
+            format!("{} levels given for an image of {} levels", levels.len(), desc.mip_levels),
+        ));
+    }
+    if !device.format_properties(desc.format).optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE) {
+        return Err(Error::Unsupported {
+            what: format!("sampling from {:?} (texture {})", desc.format, desc.name),
+            device: device.name(),
+            fix: "convert the texture to R8G8B8A8_UNORM".into(),
+        });
+    }
+    let image = Image::new(device, desc)?;
+    let mut offsets = Vec::with_capacity(levels.len());
+    let mut total = 0u64;
+    for (i, data) in levels.iter().enumerate() {
+        let e = image.level_extent(i as u32);
+        let expected = u64::from(e.width)
+            * u64::from(e.height)
+            * u64::from(e.depth)
+            * u64::from(image.desc.layers)
+            * u64::from(texel);
+        if data.len() as u64 != expected {
+            return Err(Error::invalid(
+                format!("level {i} of texture {}", image.desc.name),
+                format!("{} bytes given, {expected} expected for {}x{}x{}", data.len(), e.width, e.height, e.depth),
+            ));
+        }
+        offsets.push(total);
+        // Copy offsets must be a multiple of the texel size; 16 covers every format here.
+        total = (total + expected).div_ceil(16) * 16;
+    }
+    let mut staging = Buffer::new(
+        device,
+        &format!("{} staging", image.desc.name),
+        total,
+        vk::BufferUsageFlags::TRANSFER_SRC,
+        MemoryLocation::CpuToGpu,
+    )?;
+    for (data, &off) in levels.iter().zip(&offsets) {
+        staging.write(off, data)?;
+    }
+    device.submit_once(&format!("upload {}", image.desc.name), |cmd| {
+        // Nothing has touched the new image: discard its contents and make the copy wait for
+        // nothing but the layout change.
+        image.barrier(
+            cmd,
+            image.full_range(),
+            (vk::ImageLayout::UNDEFINED, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+        );
+        let regions: Vec<vk::BufferImageCopy> = offsets
+            .iter()
+            .enumerate()
+            .map(|(i, &off)| {
+                vk::BufferImageCopy::default()
+                    .buffer_offset(off)
+                    .image_subresource(vk::ImageSubresourceLayers {
+                        aspect_mask: vk::ImageAspectFlags::COLOR,
+                        mip_level: i as u32,
+                        base_array_layer: 0,
+                        layer_count: image.desc.layers,
+                    })
+                    .image_extent(image.level_extent(i as u32))
+            })
+            .collect();
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL; each region was size-checked above.
+        unsafe {
+            device.raw.cmd_copy_buffer_to_image(
+                cmd,
+                staging.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &regions,
+            )
+        };
+        if complete {
+            // Fragment (and compute) shaders read the texture next: the copy's writes must be
+            // visible to their sampled reads.
+            image.barrier(
+                cmd,
+                image.full_range(),
+                (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
+                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+                (
+                    vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::SHADER_SAMPLED_READ,
+                ),
+            );
+        }
+        Ok(())
+    })?;
+    Ok(image)
+}
+
+/// Uploads an 8-bit RGBA picture as a one-level 2D texture (`R8G8B8A8_SRGB` for colour,
+/// `R8G8B8A8_UNORM` for data such as normal maps).
+pub fn upload_rgba8(device: &Arc<Device>, name: &str, img: &image::RgbaImage, format: vk::Format) -> Result<Image> {
+    let desc = ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED);
+    upload(device, desc, &[img.as_raw()])
+}
