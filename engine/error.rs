@@ -101,6 +101,18 @@ pub enum Error {
         message: String,
     },
 
+    /// An OBJ or MTL file is malformed: names the file, the line (1-based, when the problem
+    /// sits on one line) and what is wrong, so a student can open the file at that line.
+    #[error("{path}{}: {message}", line_suffix(*.line))]
+    Obj {
+        /// The file (or the name given to `MeshObjFile::from_bytes`, e.g. `<string>`).
+        path: String,
+        /// The 1-based line, or `None` for a problem with the whole file.
+        line: Option<usize>,
+        /// What is wrong and, where it helps, how to fix it.
+        message: String,
+    },
+
     /// The validation layer reported errors or warnings during a run.
     #[error("{errors} Vulkan validation error(s) and {warnings} warning(s) were reported (see the messages above)")]
     Validation {
@@ -109,6 +121,11 @@ pub enum Error {
         /// Number of warning messages.
         warnings: u32,
     },
+}
+
+/// `:LINE` for [`Error::Obj`] messages, empty when the problem has no single line.
+fn line_suffix(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
 }
 
 /// `Result` with parvo's [`Error`].

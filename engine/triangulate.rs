@@ -1,0 +1,308 @@
+//! Triangulating a polygon by ear clipping, so that concave polygons come out right.
+//!
+//! The GPU draws triangles, but an OBJ face may have any number of corners. The easy way,
+//! a *fan* from the first corner (`0,1,2`, `0,2,3`, ...), is only correct for convex
+//! polygons: on a concave one (an L-shaped wall, a star, the outline of a house with a
+//! chimney) some fan triangles lie outside the polygon and overlap others, so the surface
+//! grows and light and texture land where there is no surface. tobj triangulates this way.
+//!
+//! *Ear clipping* is correct for every simple polygon. An *ear* is a corner whose triangle
+//! with its two neighbours turns the same way as the polygon (a convex corner) and contains
+//! no other corner. Every simple polygon with more than three corners has at least two ears
+//! (Meisters' "two ears" theorem), so cutting off one ear at a time always finishes, with
+//! exactly `n - 2` triangles whose areas add up to the polygon's area.
+//!
+//! A face in 3D is rarely exactly planar, so the corners are first projected onto the
+//! polygon's best-fit plane. Its normal is the *Newell normal*, the sum of
+//! `(p_i - p_0) × (p_{i+1} - p_0)` over the edges: for a planar polygon its length is twice the
+//! area and its direction follows the corner order (counter-clockwise seen from the tip),
+//! and it stays stable for concave and slightly bent polygons, where the cross product of
+//! two edges at one corner may point the wrong way.
+
+use glam::{DVec2, DVec3};
+
+/// The largest *concave* polygon parvo triangulates. Ear clipping costs O(n²) per
+/// polygon; convex polygons (checked in O(n)) take a fan and have no limit.
+pub const MAX_CONCAVE_CORNERS: usize = 4096;
+
+/// What [`triangulate`] did with a polygon.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Triangulation {
+    /// Triangles as corner numbers into the input slice (`0..n`), each in the polygon's own
+    /// winding, so front faces stay front faces.
+    pub triangles: Vec<[u32; 3]>,
+    /// The Newell normal (not normalised): twice the area times the unit normal.
+    pub newell: DVec3,
+    /// How the polygon was cut.
+    pub method: Method,
+}
+
+/// How a polygon was triangulated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// A triangle, taken as it is.
+    #[default]
+    Triangle,
+    /// Convex: a fan from the first corner, which is correct for convex polygons.
+    ConvexFan,
+    /// Concave: ear clipping.
+    EarClipping,
+    /// The polygon has no area (all corners on one line or one point): a fan of zero-area
+    /// triangles, harmless to draw.
+    Degenerate,
+    /// Self-intersecting (no ear could be found at some step): the remaining corners were
+    /// cut as well as possible. The triangle count is still `n - 2`, the area may differ.
+    SelfIntersecting,
+}
+
+/// The Newell normal of a closed polygon: twice its area times its unit normal.
+pub fn newell_normal(points: &[DVec3]) -> DVec3 {
+    let Some(&origin) = points.first() else { return DVec3::ZERO };
+    let mut n = DVec3::ZERO;
+    for i in 1..points.len().saturating_sub(1) {
+        // Relative to the first corner: the same sum, but without cancellation of large
+        // coordinates far from the origin.
+        n += (points[i] - origin).cross(points[i + 1] - origin);
+    }
+    n
+}
+
+/// Signed doubled area of the 2D triangle `a, b, c`: positive when it turns left.
+fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+/// Cuts the polygon `points` (corners in order, at least three) into `n - 2` triangles.
+///
+/// Fewer than three corners give no triangles. The triangles always use corner numbers of
+/// the input, so attributes (UVs, normals) follow without interpolation.
+pub fn triangulate(points: &[DVec3]) -> Triangulation {
+    let n = points.len();
+    let newell = newell_normal(points);
+    let mut out =
+        Triangulation { triangles: Vec::with_capacity(n.saturating_sub(2)), newell, method: Method::Triangle };
+    if n < 3 {
+        return out;
+    }
+    if n == 3 {
+        out.triangles.push([0, 1, 2]);
+        return out;
+    }
+    let fan = |out: &mut Triangulation, method| {
+        out.triangles.clear();
+        out.triangles.extend((1..n - 1).map(|i| [0, i as u32, i as u32 + 1]));
+        out.method = method;
+    };
+
+    // Scale for the tolerances: the square of the polygon's size.
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let size2 = (hi - lo).length_squared();
+    let len = newell.length();
+    if !(len > 1e-12 * size2) || !len.is_finite() {
+        fan(&mut out, Method::Degenerate);
+        return out;
+    }
+
+    // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
+    // so the polygon runs counter-clockwise in 2D.
+    let normal = newell / len;
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    let p2: Vec<DVec2> = points.iter().map(|p| *p - points[0]).map(|d| DVec2::new(d.dot(u), d.dot(v))).collect();
+    let eps = 1e-12 * size2;
+
+    if is_convex(&p2, eps) {
+        fan(&mut out, Method::ConvexFan);
+        return out;
+    }
+    if n > MAX_CONCAVE_CORNERS {
+        // Callers check this limit first and report it; a fan keeps this function total.
+        fan(&mut out, Method::SelfIntersecting);
+        return out;
+    }
+    out.method = Method::EarClipping;
+    ear_clip(&p2, eps, &mut out);
+    out
+}
+
+/// Convex and winding once: every turn is a left turn (or straight) and the turns add up
+/// to one full circle (a pentagram turns left everywhere but winds twice).
+fn is_convex(p: &[DVec2], eps: f64) -> bool {
+    let n = p.len();
+    let mut total_angle = 0.0;
+    for i in 0..n {
+        let a = p[(i + n - 1) % n];
+        let b = p[i];
+        let c = p[(i + 1) % n];
+        let (e0, e1) = (b - a, c - b);
+        let cross = e0.perp_dot(e1);
+        if cross < -eps {
+            return false;
+        }
+        total_angle += cross.atan2(e0.dot(e1));
+    }
+    (total_angle - std::f64::consts::TAU).abs() < 1e-6
+}
+
+/// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out`.
+fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
+    let n = p.len();
+    // A doubly linked ring of the corners not yet cut off.
+    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
+    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    let mut remaining = n;
+    let mut start = 0;
+    while remaining > 3 {
+        let mut ear = None;
+        let mut collinear = None;
+        let mut best_convex: Option<(usize, f64)> = None;
+        let mut i = start;
+        for _ in 0..remaining {
+            let (a, c) = (prev[i], next[i]);
+            let turn = orient(p[a], p[i], p[c]);
+            if turn > eps {
+                if best_convex.is_none_or(|(_, t)| turn > t) {
+                    best_convex = Some((i, turn));
+                }
+                if !any_corner_inside(p, &next, c, a, [a, i, c], eps) {
+                    ear = Some(i);
+                    break;
+                }
+            } else if turn.abs() <= eps && collinear.is_none() {
+                collinear = Some(i);
+            }
+            i = next[i];
+        }
+        // A proper ear if there is one; else a straight corner (a zero-area triangle, which
+        // keeps the count at n - 2 and the area unchanged); else the polygon crosses itself
+        // and we cut its most convex corner.
+        let chosen = match (ear, collinear, best_convex) {
+            (Some(e), _, _) => e,
+            (None, Some(c), _) => c,
+            (None, None, Some((b, _))) => {
+                out.method = Method::SelfIntersecting;
+                b
+            }
+            (None, None, None) => {
+                out.method = Method::SelfIntersecting;
+                i
+            }
+        };
+        let (a, c) = (prev[chosen], next[chosen]);
+        out.triangles.push([a as u32, chosen as u32, c as u32]);
+        next[a] = c;
+        prev[c] = a;
+        remaining -= 1;
+        start = c;
+    }
+    let a = start;
+    out.triangles.push([prev[a] as u32, a as u32, next[a] as u32]);
+}
+
+/// Whether a remaining corner other than the ear's own lies inside or on the triangle
+/// `tri`. Only corners from `from` round to `to` (the ones between the ear's neighbours)
+/// are tested. A corner at the very same place as one of the triangle's (polygons with a
+/// "bridge" to a hole repeat positions) does not count.
+fn any_corner_inside(p: &[DVec2], next: &[usize], from: usize, to: usize, tri: [usize; 3], eps: f64) -> bool {
+    let [a, b, c] = tri.map(|i| p[i]);
+    let mut j = next[from];
+    while j != to {
+        let q = p[j];
+        if q != a
+            && q != b
+            && q != c
+            // Convex corners cannot block an ear; only straight or reflex ones are tested.
+            && orient(a, b, q) >= -eps
+            && orient(b, c, q) >= -eps
+            && orient(c, a, q) >= -eps
+        {
+            return true;
+        }
+        j = next[j];
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn area(points: &[DVec3], t: &Triangulation) -> DVec3 {
+        t.triangles
+            .iter()
+            .map(|&[a, b, c]| {
+                let (a, b, c) = (points[a as usize], points[b as usize], points[c as usize]);
+                (b - a).cross(c - a) * 0.5
+            })
+            .sum()
+    }
+
+    fn xy(pts: &[(f64, f64)]) -> Vec<DVec3> {
+        pts.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()
+    }
+
+    #[test]
+    fn concave_l_shape_keeps_area_and_orientation() {
+        // An L of area 3 (three unit squares), counter-clockwise.
+        let pts = xy(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)]);
+        let t = triangulate(&pts);
+        assert_eq!(t.method, Method::EarClipping);
+        assert_eq!(t.triangles.len(), 4);
+        // Every triangle faces +z (same winding as the polygon) and the areas add up.
+        for &[a, b, c] in &t.triangles {
+            let n = (pts[b as usize] - pts[a as usize]).cross(pts[c as usize] - pts[a as usize]);
+            assert!(n.z >= 0.0, "triangle {a} {b} {c} is flipped");
+        }
+        assert!((area(&pts, &t) - DVec3::new(0.0, 0.0, 3.0)).length() < 1e-12);
+    }
+
+    #[test]
+    fn a_fan_would_flip_a_triangle_where_ear_clipping_does_not() {
+        // The L started at (2, 0): that corner cannot see (1, 2), so the fan's second
+        // triangle lies outside the polygon, flipped; the fan's unsigned area is 4, not 3.
+        let pts = xy(&[(2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0), (0.0, 0.0)]);
+        let fan_unsigned: f64 = (1..5).map(|i| ((pts[i] - pts[0]).cross(pts[i + 1] - pts[0]).z * 0.5).abs()).sum();
+        assert!((fan_unsigned - 4.0).abs() < 1e-12);
+        let t = triangulate(&pts);
+        let unsigned: f64 = t
+            .triangles
+            .iter()
+            .map(|&[a, b, c]| {
+                let n = (pts[b as usize] - pts[a as usize]).cross(pts[c as usize] - pts[a as usize]);
+                assert!(n.z > 0.0, "triangle {a} {b} {c} is flipped or empty");
+                n.z * 0.5
+            })
+            .sum();
+        assert!((unsigned - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn convex_polygons_take_a_fan_and_degenerate_ones_do_not_fail() {
+        let hex: Vec<DVec3> = (0..6)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 6.0;
+                DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        let t = triangulate(&hex);
+        assert_eq!(t.method, Method::ConvexFan);
+        assert_eq!(t.triangles.len(), 4);
+        let line = xy(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)]);
+        let t = triangulate(&line);
+        assert_eq!(t.method, Method::Degenerate);
+        assert_eq!(t.triangles.len(), 2);
+    }
+
+    #[test]
+    fn pentagram_is_not_taken_for_convex() {
+        let star: Vec<DVec3> = (0..5)
+            .map(|i| {
+                let a = (i * 2) as f64 * std::f64::consts::TAU / 5.0;
+                DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        let t = triangulate(&star);
+        assert_ne!(t.method, Method::ConvexFan);
+        assert_eq!(t.triangles.len(), 3);
+    }
+}
