@@ -15,6 +15,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// A macro definition `NAME` or `NAME=VALUE`.
+type Define = (String, Option<String>);
+
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let shader_dir = root.join("shaders-glsl");
@@ -48,7 +51,7 @@ fn main() {
         let base_const = file_name.replace(['.', '-'], "_").to_uppercase();
 
         let variants = parse_variants(&source);
-        let jobs: Vec<(String, Vec<(String, Option<String>)>)> = if variants.is_empty() {
+        let jobs: Vec<(String, Vec<Define>)> = if variants.is_empty() {
             vec![(base_const.clone(), Vec::new())]
         } else {
             variants.into_iter().map(|(name, defs)| (format!("{base_const}_{}", name.to_uppercase()), defs)).collect()
@@ -132,7 +135,7 @@ fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
 }
 
 /// `// @variant NAME A=1 B` lines, in file order.
-fn parse_variants(source: &str) -> Vec<(String, Vec<(String, Option<String>)>)> {
+fn parse_variants(source: &str) -> Vec<(String, Vec<Define>)> {
     source
         .lines()
         .filter_map(|l| l.trim().strip_prefix("// @variant "))

@@ -89,17 +89,22 @@ impl Instance {
         let ext_names = if have_debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { Vec::new() };
 
         let counters = Arc::new(ValidationCounters::default());
-        let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
-            .message_severity(
-                vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
-            )
-            .message_type(
-                vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
-                    | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
-                    | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
-            )
-            .pfn_user_callback(Some(debug_callback))
-            .user_data(Arc::as_ptr(&counters) as *mut c_void);
+        let messenger_info = || {
+            vk::DebugUtilsMessengerCreateInfoEXT::default()
+                .message_severity(
+                    vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+                )
+                .message_type(
+                    vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                        | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                        | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+                )
+                .pfn_user_callback(Some(debug_callback))
+                .user_data(Arc::as_ptr(&counters) as *mut c_void)
+        };
+        // One copy is chained into vkCreateInstance (so messages from instance creation are
+        // counted); the messenger itself is created from a second copy with no pNext chain.
+        let mut instance_messenger_info = messenger_info();
         // Synchronization validation checks every read and write against the barriers we
         // recorded; without it, a missing barrier usually "works" on lavapipe and breaks on a GPU.
         let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
@@ -114,7 +119,7 @@ impl Instance {
         }
         if validation_on && have_debug_utils {
             // Chained here too, so messages from vkCreateInstance itself are counted.
-            info = info.push_next(&mut messenger_info);
+            info = info.push_next(&mut instance_messenger_info);
         }
         // SAFETY: every pointer in `info` refers to locals that outlive this call.
         let raw = unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
@@ -128,7 +133,7 @@ impl Instance {
         let messenger = match (&debug_utils, validation_on) {
             // SAFETY: `messenger_info` points at `counters`, which this Instance keeps alive
             // until after the messenger is destroyed in `Drop`.
-            (Some(du), true) => match unsafe { du.create_debug_utils_messenger(&messenger_info, None) } {
+            (Some(du), true) => match unsafe { du.create_debug_utils_messenger(&messenger_info(), None) } {
                 Ok(m) => m,
                 Err(result) => {
                     // SAFETY: nothing else was created from the instance yet.

@@ -107,7 +107,8 @@ impl Sampler {
                 ));
             }
         }
-        if !(desc.min_lod <= desc.max_lod) {
+        // Written so that a NaN bound is rejected too.
+        if desc.min_lod.is_nan() || desc.max_lod.is_nan() || desc.min_lod > desc.max_lod {
             return Err(Error::invalid(
                 format!("LOD range of sampler {name}"),
                 format!("min_lod {} must not exceed max_lod {}", desc.min_lod, desc.max_lod),
