@@ -20,3 +20,20 @@ pub fn draw_indexed(device: &Device, cmd: vk::CommandBuffer, vertices: &Buffer, 
         device.raw.cmd_draw_indexed(cmd, index_count, 1, 0, 0, 0);
     }
 }
+
+/// Like [`draw_indexed`], adding `vertex_offset` to every index (several meshes in one buffer).
+pub fn draw_indexed_from(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    vertices: &Buffer,
+    indices: &Buffer,
+    index_count: u32,
+    vertex_offset: i32,
+) {
+    // SAFETY: both buffers are live; the caller keeps `vertex_offset + index` inside `vertices`.
+    unsafe {
+        device.raw.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw], &[0]);
+        device.raw.cmd_bind_index_buffer(cmd, indices.raw, 0, vk::IndexType::UINT32);
+        device.raw.cmd_draw_indexed(cmd, index_count, 1, 0, vertex_offset, 0);
+    }
+}

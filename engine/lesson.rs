@@ -63,3 +63,21 @@ pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     println!("wrote {}", path.display());
     Ok(())
 }
+
+/// Lays images out in a grid, `columns` wide, with a 4-pixel dark gap: lessons put the cases
+/// they compare side by side in one PNG. Cells take the size of the largest image.
+pub fn grid(images: &[&image::RgbaImage], columns: usize) -> image::RgbaImage {
+    const GAP: u32 = 4;
+    let columns = columns.max(1);
+    let rows = images.len().div_ceil(columns);
+    let cw = images.iter().map(|i| i.width()).max().unwrap_or(1);
+    let ch = images.iter().map(|i| i.height()).max().unwrap_or(1);
+    let w = columns as u32 * cw + (columns as u32 + 1) * GAP;
+    let h = rows as u32 * ch + (rows as u32 + 1) * GAP;
+    let mut out = image::RgbaImage::from_pixel(w, h, image::Rgba([20, 20, 20, 255]));
+    for (i, img) in images.iter().enumerate() {
+        let (c, r) = ((i % columns) as u32, (i / columns) as u32);
+        image::imageops::replace(&mut out, *img, i64::from(GAP + c * (cw + GAP)), i64::from(GAP + r * (ch + GAP)));
+    }
+    out
+}

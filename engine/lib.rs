@@ -26,6 +26,7 @@ pub mod pipeline;
 pub mod sampler;
 pub mod shaders;
 pub mod texture;
+pub mod textured_quad;
 pub mod timer;
 
 pub use ash::vk;

@@ -1,0 +1,121 @@
+//! A reusable textured quad: lesson 01's pipeline (one (u, v) per vertex, a 3×3 UV matrix,
+//! one sampled texture) as an engine helper, for later lessons whose topic is not the quad
+//! itself. Lesson 01 writes the same steps out in full on purpose.
+
+use std::sync::Arc;
+
+use ash::vk;
+use glam::Mat3;
+
+use crate::buffer::Buffer;
+use crate::commands::draw_indexed_from;
+use crate::descriptors::{Binding, DescriptorSet};
+use crate::device::Device;
+use crate::error::Result;
+use crate::image::Image;
+use crate::offscreen::OffscreenTarget;
+use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::sampler::Sampler;
+use crate::shaders;
+
+/// One quad vertex: clip-space position and texture coordinate.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct QuadVertex {
+    /// Clip-space x, y (Vulkan: y down).
+    pub position: [f32; 2],
+    /// Texture coordinate (u right, v down).
+    pub uv: [f32; 2],
+}
+
+/// A quad covering the clip-space rectangle `(x0, y0)`–`(x1, y1)` with UVs from `uv0` (top
+/// left) to `uv1` (bottom right).
+pub fn quad(x0: f32, y0: f32, x1: f32, y1: f32, uv0: [f32; 2], uv1: [f32; 2]) -> [QuadVertex; 4] {
+    let v = |x, y, u, t| QuadVertex { position: [x, y], uv: [u, t] };
+    [v(x0, y0, uv0[0], uv0[1]), v(x0, y1, uv0[0], uv1[1]), v(x1, y1, uv1[0], uv1[1]), v(x1, y0, uv1[0], uv0[1])]
+}
+
+/// The quad as two triangles (Vulkan has no quads).
+const INDICES: [u32; 6] = [0, 1, 2, 0, 2, 3];
+
+/// std430 `mat3`: three columns padded to 16 bytes each.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Push {
+    uv_transform: [[f32; 4]; 3],
+}
+
+/// Draws textured quads into an offscreen target: the pipeline, the descriptor set for one
+/// texture and sampler, and the target are made once and reused for every draw.
+pub struct QuadRenderer {
+    // Field order is drop order: target and pipeline before the set they use.
+    target: OffscreenTarget,
+    pipeline: GraphicsPipeline,
+    set: DescriptorSet,
+    indices: Buffer,
+    device: Arc<Device>,
+}
+
+impl QuadRenderer {
+    /// Prepares to draw `texture` through `sampler` into `width`×`height` RGBA8 UNORM images.
+    pub fn new(device: &Arc<Device>, texture: &Image, sampler: &Sampler, (width, height): (u32, u32)) -> Result<Self> {
+        let format = vk::Format::R8G8B8A8_UNORM;
+        let set = DescriptorSet::new(
+            device,
+            "quad texture",
+            &[Binding::Texture { view: texture.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
+        )?;
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<QuadVertex>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        let attributes = [
+            vk::VertexInputAttributeDescription {
+                location: 0,
+                binding: 0,
+                format: vk::Format::R32G32_SFLOAT,
+                offset: 0,
+            },
+            vk::VertexInputAttributeDescription {
+                location: 1,
+                binding: 0,
+                format: vk::Format::R32G32_SFLOAT,
+                offset: 8,
+            },
+        ];
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                set_layouts: &[set.layout],
+                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                ..GraphicsDesc::new("textured quad", shaders::TEXTURE_QUAD_VERT, shaders::TEXTURE_QUAD_FRAG, format)
+            },
+        )?;
+        let indices = Buffer::with_data(device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &INDICES)?;
+        let target = OffscreenTarget::new(device, "quad target", width, height, format, false)?;
+        Ok(QuadRenderer { target, pipeline, set, indices, device: device.clone() })
+    }
+
+    /// Draws the given quads (each with its own UVs) over a grey background with the UV
+    /// matrix `uv_matrix`, and returns the image and the GPU milliseconds of the pass.
+    pub fn draw(&self, quads: &[[QuadVertex; 4]], uv_matrix: Mat3) -> Result<(image::RgbaImage, f64)> {
+        let vertices: Vec<QuadVertex> = quads.iter().flatten().copied().collect();
+        let vertices =
+            Buffer::with_data(&self.device, "quad vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &vertices)?;
+        let c = |v: glam::Vec3| [v.x, v.y, v.z, 0.0];
+        let push = Push { uv_transform: [c(uv_matrix.x_axis), c(uv_matrix.y_axis), c(uv_matrix.z_axis)] };
+        let ms = self.target.render("textured quads", [0.25, 0.25, 0.25, 1.0], |cmd| {
+            self.pipeline.bind(cmd, Some(self.set.set));
+            self.pipeline.push(cmd, &push);
+            for q in 0..quads.len() {
+                // Quad q uses vertices 4q..4q+4 through the same six indices.
+                draw_indexed_from(&self.device, cmd, &vertices, &self.indices, INDICES.len() as u32, 4 * q as i32);
+            }
+            Ok(())
+        })?;
+        Ok((self.target.read_rgba8()?, ms))
+    }
+}

@@ -1,0 +1,287 @@
+//! # Lesson 03: tiling, address modes and the precision of large texture coordinates
+//!
+//! **Slides:** Part 1, topic 5, "Tiling" [Тайлинг], and the repeat/clamp rules of topic 3.
+//!
+//! Texture coordinates outside [0, 1] are legal; the sampler's *address mode* says what they
+//! mean. `REPEAT` keeps only the fractional part, so a UV range of [0, 4] shows the texture
+//! four times "like wallpaper". With a well-made (seamless) tile the joins are invisible; a
+//! tile whose left and right edges differ (here: a photo with uneven lighting) shows a seam
+//! at every join. The other modes mirror every second repetition (`MIRRORED_REPEAT`), repeat
+//! the edge texel (`CLAMP_TO_EDGE`), or return a fixed colour (`CLAMP_TO_BORDER`).
+//!
+//! Tiling invites very large coordinates (a terrain tiled a million times), and float32 has
+//! only 24 significant bits: at u ≈ 2^16 the spacing between floats is 2^-7, so a 16-texel
+//! tile keeps only 1/8 of a texel of resolution and the picture jitters in steps. The fix
+//! costs nothing: on the CPU, in f64, subtract the integer part of the offset before it goes
+//! into a float. With `REPEAT` the picture is unchanged and every bit stays sub-texel.
+//!
+//! ## Output
+//! - `out/03_tiling_wallpaper.png`: a seamless tile and a seamed tile, each repeated 4×4.
+//! - `out/03_tiling_address_modes.png`: UVs from −1 to 2 with REPEAT, MIRRORED_REPEAT,
+//!   CLAMP_TO_EDGE and CLAMP_TO_BORDER (white border).
+//! - `out/03_tiling_precision.png`: columns k = 0, 10, 14, 16 of the offset 2^k + 0.37.
+//!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
+//!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
+//! - `out/report/uv_precision.csv` (with `--report`): the error of both paths for every k.
+//!
+//! ## Try this
+//! - `--repeats 16` and look for the seams in the right half of the wallpaper.
+//! - `--report` and compare the naive error column with the prediction 2^(k−23) · 16 texels.
+
+use std::fmt::Write as _;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use glam::Mat3;
+use parvo::lesson::{self, grid, save_png, CommonArgs};
+use parvo::textured_quad::{quad, QuadRenderer, QuadVertex};
+use parvo::{texture, vk, Device, Error, Result, Sampler, SamplerDesc};
+
+/// Lesson 03: tiling, address modes, and float precision far from the origin.
+#[derive(Parser, Debug)]
+#[command(about = "Lesson 03: tiling, address modes and texture-coordinate precision")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// How many times the wallpaper tiles repeat in each direction.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=256))]
+    repeats: u32,
+    /// Also write out/report/uv_precision.csv (offsets 2^0 to 2^16).
+    #[arg(long)]
+    report: bool,
+}
+
+/// A 64×64 brick tile. Its pattern (32×16 bricks, every other row shifted by half a brick)
+/// has a period that divides 64 in both directions, so copies join without a seam. With
+/// `lighting_gradient` the tile gets a left-to-right brightness ramp, like a photo lit from
+/// one side: the right edge no longer matches the left and every join shows.
+pub fn brick_tile(lighting_gradient: bool) -> image::RgbaImage {
+    image::RgbaImage::from_fn(64, 64, |x, y| {
+        let row = y / 16;
+        let shifted = (x + if row % 2 == 1 { 16 } else { 0 }) % 64;
+        let mortar = y % 16 < 2 || shifted % 32 < 2;
+        // Each brick's shade comes from its index inside the tile, so it repeats with the tile.
+        let brick = (row * 2 + shifted / 32) % 8;
+        let base: [f32; 3] = if mortar { [0.75, 0.72, 0.68] } else { [0.55 + 0.04 * brick as f32, 0.25, 0.18] };
+        let light = if lighting_gradient { 0.55 + 0.7 * x as f32 / 63.0 } else { 1.0 };
+        let c = |v: f32| (v * light * 255.0).clamp(0.0, 255.0) as u8;
+        image::Rgba([c(base[0]), c(base[1]), c(base[2]), 255])
+    })
+}
+
+/// A 32×32 texture that is easy to follow through the address modes: a blue-to-yellow ramp
+/// in u, darker in v, with a white square in the top-left corner.
+pub fn marker_texture() -> image::RgbaImage {
+    image::RgbaImage::from_fn(32, 32, |x, y| {
+        if x < 8 && y < 8 {
+            return image::Rgba([255, 255, 255, 255]);
+        }
+        let u = x as f32 / 31.0;
+        let shade = 1.0 - 0.6 * y as f32 / 31.0;
+        let c = |v: f32| (v * shade * 255.0) as u8;
+        image::Rgba([c(u), c(u), c(1.0 - u), 255])
+    })
+}
+
+/// A `size`×`size` texture of pseudo-random texels (for the precision test: every texel
+/// differs from its neighbours, so any shift in u changes the bilinear result).
+pub fn noise_tile(size: u32) -> image::RgbaImage {
+    image::RgbaImage::from_fn(size, size, |x, y| {
+        let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ 0x27D4_EB2F;
+        h ^= h >> 15;
+        h = h.wrapping_mul(0x2C1B_3C6D);
+        h ^= h >> 13;
+        let [a, b, c, _] = h.to_le_bytes();
+        image::Rgba([a, b, c, 255])
+    })
+}
+
+/// Draws `tex` over the whole `size`×`size` target with UVs from `uv0` to `uv1`.
+pub fn draw_full(
+    device: &Arc<Device>,
+    tex: &image::RgbaImage,
+    sampler: SamplerDesc,
+    uv0: [f32; 2],
+    uv1: [f32; 2],
+    size: u32,
+) -> Result<image::RgbaImage> {
+    let image = texture::upload_rgba8(device, "lesson 03 texture", tex, vk::Format::R8G8B8A8_UNORM)?;
+    let sampler = Sampler::new(device, "lesson 03 sampler", sampler)?;
+    let renderer = QuadRenderer::new(device, &image, &sampler, (size, size))?;
+    Ok(renderer.draw(&[quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1)], Mat3::IDENTITY)?.0)
+}
+
+/// The seamless and the seamed wallpaper, each tiled `repeats`×`repeats` times.
+pub fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image::RgbaImage> {
+    let r = repeats as f32;
+    let sampler = SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT);
+    let seamless = draw_full(device, &brick_tile(false), sampler, [0.0, 0.0], [r, r], size)?;
+    let seamed = draw_full(device, &brick_tile(true), sampler, [0.0, 0.0], [r, r], size)?;
+    Ok(grid(&[&seamless, &seamed], 2))
+}
+
+/// The four address modes on UVs from −1 to 2 (the texture itself sits in the middle ninth).
+pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
+    let tex = marker_texture();
+    let mut panels = Vec::new();
+    for mode in [
+        vk::SamplerAddressMode::REPEAT,
+        vk::SamplerAddressMode::MIRRORED_REPEAT,
+        vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        vk::SamplerAddressMode::CLAMP_TO_BORDER,
+    ] {
+        let sampler =
+            SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_WHITE, ..SamplerDesc::NEAREST.with_address(mode) };
+        panels.push(draw_full(device, &tex, sampler, [-1.0, -1.0], [2.0, 2.0], size)?);
+    }
+    Ok(grid(&panels.iter().collect::<Vec<_>>(), 4))
+}
+
+/// Target size of the precision scene. Not a power of two on purpose: with 256 pixels the
+/// pixel centres (x + 0.5)/256 are dyadic fractions that float32 stores exactly even far from
+/// the origin, which would hide most of the rounding a real scene suffers.
+pub const PRECISION_SIZE: u32 = 250;
+
+/// The fractional offset added to every power of two, so the fixed path is not trivially 0.
+pub const FRACTION: f64 = 0.37;
+
+/// The precision experiment: a 16×16 noise tile, bilinear, shown once across a
+/// `size`×`size` target, with `offset` added to u and v.
+pub struct PrecisionScene {
+    renderer: QuadRenderer,
+    // Kept alive for the renderer's descriptor set; dropped after it (field order).
+    _sampler: Sampler,
+    _texture: parvo::Image,
+}
+
+impl PrecisionScene {
+    /// Uploads the tile and prepares the renderer.
+    pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
+        let texture = texture::upload_rgba8(device, "noise tile", &noise_tile(16), vk::Format::R8G8B8A8_UNORM)?;
+        let sampler = Sampler::new(device, "repeat", SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT))?;
+        let renderer = QuadRenderer::new(device, &texture, &sampler, (size, size))?;
+        Ok(PrecisionScene { renderer, _sampler: sampler, _texture: texture })
+    }
+
+    /// Naive: the offset goes into the float32 vertex UVs as it is.
+    pub fn naive(&self, offset: f64) -> Result<image::RgbaImage> {
+        let o = offset as f32;
+        self.draw([o, o], [o + 1.0, o + 1.0])
+    }
+
+    /// Fixed: in f64, drop the integer part first (REPEAT makes the result identical), then
+    /// convert what is left, a number in [0, 1), to float32 with all its bits sub-texel.
+    pub fn fixed(&self, offset: f64) -> Result<image::RgbaImage> {
+        let o = (offset - offset.floor()) as f32;
+        self.draw([o, o], [o + 1.0, o + 1.0])
+    }
+
+    fn draw(&self, uv0: [f32; 2], uv1: [f32; 2]) -> Result<image::RgbaImage> {
+        let q: [QuadVertex; 4] = quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1);
+        Ok(self.renderer.draw(&[q], Mat3::IDENTITY)?.0)
+    }
+}
+
+/// Largest per-channel difference between two images of the same size, in 8-bit levels.
+pub fn max_abs_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+/// |a − b| per channel, multiplied by 8 so that an error of a few levels becomes visible.
+pub fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
+    image::RgbaImage::from_fn(a.width(), a.height(), |x, y| {
+        let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
+        let d = |i: usize| p[i].abs_diff(q[i]).saturating_mul(8);
+        image::Rgba([d(0), d(1), d(2), 255])
+    })
+}
+
+/// One row of the precision table.
+#[derive(Clone, Copy, Debug)]
+pub struct PrecisionRow {
+    /// The exponent k of the offset 2^k + FRACTION.
+    pub k: u32,
+    /// Largest 8-bit error of the naive path against the offset-free image.
+    pub naive: u8,
+    /// Largest 8-bit error of the fixed path against the offset-free image.
+    pub fixed: u8,
+}
+
+/// The largest 8-bit error the naive path can show at offset 2^k, for a 16-texel tile and a
+/// device with `sub_texel_bits` (8 on lavapipe).
+///
+/// float32 spacing at 2^k is 2^(k−23) in u, 16× that in texels. The vertex UV and the
+/// rasterizer's interpolation a0 + ∂a/∂x·x + ∂a/∂y·y round about four times, half a spacing
+/// each: up to 2 spacings. The sampler then rounds the position to 1/2^sub_texel_bits of a
+/// texel, so even a tiny shift can flip one quantum. Neighbouring texels differ by at most 255
+/// levels, and the output rounds once more: 255·(2·spacing + 2^−bits) + 1.
+pub fn predicted_bound(k: u32, sub_texel_bits: u32) -> f64 {
+    let spacing_texels = 2f64.powi(k as i32 - 23) * 16.0;
+    255.0 * (2.0 * spacing_texels + 2f64.powi(-(sub_texel_bits as i32))) + 1.0
+}
+
+/// Measures both paths for offsets 2^k + FRACTION, k in `ks`, against the image at FRACTION.
+pub fn precision_table(scene: &PrecisionScene, ks: &[u32]) -> Result<Vec<PrecisionRow>> {
+    let truth = scene.naive(FRACTION)?;
+    ks.iter()
+        .map(|&k| {
+            let offset = f64::from(1u32 << k) + FRACTION;
+            Ok(PrecisionRow {
+                k,
+                naive: max_abs_diff(&truth, &scene.naive(offset)?),
+                fixed: max_abs_diff(&truth, &scene.fixed(offset)?),
+            })
+        })
+        .collect()
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let out = &args.common.out;
+    save_png(&out.join("03_tiling_wallpaper.png"), &wallpaper(&device, args.repeats, 384)?)?;
+    save_png(&out.join("03_tiling_address_modes.png"), &address_modes(&device, 192)?)?;
+
+    let scene = PrecisionScene::new(&device, PRECISION_SIZE)?;
+    let shown = [0u32, 10, 14, 16];
+    let truth = scene.naive(FRACTION)?;
+    let (mut images, mut naive_err, mut fixed_err) = (Vec::new(), Vec::new(), Vec::new());
+    for &k in &shown {
+        let offset = f64::from(1u32 << k) + FRACTION;
+        // A 96×96 crop (about 6×6 texels) is enough to see the staircase of the naive path.
+        let crop = |img: &image::RgbaImage| image::imageops::crop_imm(img, 0, 0, 96, 96).to_image();
+        let naive = scene.naive(offset)?;
+        naive_err.push(crop(&amplified_difference(&truth, &naive)));
+        fixed_err.push(crop(&amplified_difference(&truth, &scene.fixed(offset)?)));
+        images.push(crop(&naive));
+    }
+    let panels: Vec<&image::RgbaImage> = images.iter().chain(&naive_err).chain(&fixed_err).collect();
+    save_png(&out.join("03_tiling_precision.png"), &grid(&panels, shown.len()))?;
+
+    if args.report {
+        let rows = precision_table(&scene, &(0..=16).collect::<Vec<_>>())?;
+        let mut csv = String::from("offset,naive_error,fixed_error,predicted_bound\n");
+        for r in &rows {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{:.2}",
+                f64::from(1u32 << r.k) + FRACTION,
+                r.naive,
+                r.fixed,
+                predicted_bound(r.k, 8)
+            );
+        }
+        let path = out.join("report/uv_precision.csv");
+        std::fs::create_dir_all(out.join("report"))
+            .and_then(|_| std::fs::write(&path, &csv))
+            .map_err(|source| Error::Io { action: "cannot write", path: path.clone(), source })?;
+        print!("{csv}");
+        println!("wrote {}", path.display());
+    }
+    lesson::finish(&device)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    lesson::main(|| run(args))
+}
