@@ -526,7 +526,9 @@ mod tests {
         assert!(resolve("-9223372036854775808", 3, "position").is_err());
         assert!(resolve("99999999999999999999999", 3, "position").unwrap_err().contains("absurdly large"));
         assert!(resolve("0", 3, "position").unwrap_err().contains("start at 1"));
-        assert_eq!(resolve("4294967295", 3, "position").map_err(|_| ()), Err(()));
+        // The largest 0-based index that fits is accepted here and range-checked later.
+        assert_eq!(resolve("4294967295", 3, "position"), Ok(4_294_967_294));
+        assert!(resolve("4294967296", 3, "position").is_err());
     }
 
     #[test]
