@@ -1,0 +1,361 @@
+//! # Task #7: MeshObjFile, the cube, the sphere and the house
+//!
+//! **Slides:** Part 3, "Mesh import" [Импорт mesh-ей], and its assignment, Task #7
+//! [Задача #7]: "make a class `MeshObjFile` whose constructor takes the path of an `.obj`
+//! file and loads it; load three objects: a cube, a sphere and a house."
+//!
+//! `MeshObjFile::new(path)` (in `engine/mesh_obj.rs`) reads the file, checks every line,
+//! cuts polygons into triangles (ear clipping, correct for concave ones), computes missing
+//! normals and turns each distinct position/uv/normal triple into one GPU vertex. This
+//! lesson loads `assets/cube.obj`, `assets/sphere.obj` and `assets/house.obj`, prints each
+//! file's statistics, uploads them ([`parvo::GpuMesh`]) and draws them side by side, lit by
+//! a directional light (Lambert diffuse plus Blinn-Phong specular, per pixel) and textured
+//! with each material's `map_Kd`, with a depth buffer so near surfaces hide far ones.
+//!
+//! ## Output
+//! - `out/task7_mesh_obj.png`: the cube (24 vertices for 8 positions), the sphere (its
+//!   seam, the red prime meridian, shows no smeared strip; its poles no twist) and the
+//!   house (the door is cut out of the concave front wall; bricks tiled by `-s 8 8`).
+//! - `--render FILE`: `out/task7_mesh_obj_<name>.png`, any `.obj`, framed by its bounds.
+//! - `--info FILE...`: one line of JSON per file (counts, bounds, surface area, warnings),
+//!   or an error naming the file and line and exit status 1.
+//!
+//! ## Erratum
+//! The slide lists the face form without texture coordinates as `f v1//vt1 ...`; the index
+//! after `//` is a **normal** index: `f v1//vn1 v2//vn2 v3//vn3`.
+//!
+//! ## Try this
+//! - `--info tests/obj/concave_l.obj`: `surface_area` is 3; tobj's fan would give 4.
+//! - `--render tests/obj/star.obj`, then `--crease 0` on the sphere (`--render
+//!   assets/sphere.obj` keeps its file normals; try `tests/obj/crease.obj`).
+//! - Delete the `vn` lines of `assets/cube.obj` into a copy and `--render` it: the crease
+//!   angle keeps the cube's edges sharp; `--crease 180` rounds them off.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use glam::{Mat4, Vec3, Vec4};
+use parvo::gpu_mesh::{load_srgb_texture_with_mips, upload_srgb_with_mips};
+use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::mesh_obj::{MeshObjFile, ObjOptions};
+use parvo::{shaders, vk, Binding, Buffer, DescriptorSet, Device, GpuMesh, GraphicsDesc, GraphicsPipeline, Image};
+use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
+
+/// Task #7: load OBJ meshes with MeshObjFile and draw them lit and textured.
+#[derive(Parser, Debug)]
+#[command(about = "Task #7: MeshObjFile, the cube, the sphere and the house")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Print one line of JSON per file (statistics) and exit; non-zero if any file fails.
+    #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with = "render")]
+    info: Vec<PathBuf>,
+    /// Render this `.obj` file alone, framed by its bounds.
+    #[arg(long, value_name = "FILE")]
+    render: Option<PathBuf>,
+    /// Crease angle in degrees for computed normals (files without smoothing groups).
+    #[arg(long, default_value_t = 60.0)]
+    crease: f32,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1200, value_parser = clap::value_parser!(u32).range(16..=8192))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 450, value_parser = clap::value_parser!(u32).range(16..=8192))]
+    height: u32,
+}
+
+/// The three files of Task #7.
+pub const ASSETS: [&str; 3] = ["assets/cube.obj", "assets/sphere.obj", "assets/house.obj"];
+
+/// Loads a file with `MeshObjFile` (the task's constructor, plus the crease option).
+pub fn load(path: &Path, crease_angle_degrees: f32) -> Result<MeshObjFile> {
+    let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees })
+}
+
+/// A JSON string literal.
+fn json_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// One line of JSON with the statistics of `mesh`.
+pub fn info_json(mesh: &MeshObjFile) -> String {
+    let s = mesh.stats();
+    let v = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    format!(
+        "{{\"file\":{},\"positions\":{},\"texcoords\":{},\"normals\":{},\"faces\":{},\"vertices\":{},\"triangles\":{},\
+         \"objects\":{},\"groups\":{},\"materials\":{},\"concave_faces\":{},\"warnings\":{},\"surface_area\":{},\
+         \"bounds_min\":{},\"bounds_max\":{},\"load_ms\":{:.3}}}",
+        json_string(mesh.name()),
+        s.positions,
+        s.texcoords,
+        s.normals,
+        s.faces,
+        s.vertices,
+        s.triangles,
+        s.objects,
+        s.groups,
+        mesh.materials().len(),
+        s.concave_faces,
+        mesh.warnings().len(),
+        s.surface_area,
+        v(s.bounds_min),
+        v(s.bounds_max),
+        s.load_time.as_secs_f64() * 1e3
+    )
+}
+
+/// `--info`: a JSON line per file on stdout, an error per failing file on stderr.
+/// Returns whether every file loaded.
+pub fn print_info(files: &[PathBuf], crease: f32) -> bool {
+    let mut ok = true;
+    for f in files {
+        match load(f, crease) {
+            Ok(mesh) => {
+                for w in mesh.warnings() {
+                    eprintln!("{w}");
+                }
+                println!("{}", info_json(&mesh));
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ok = false;
+            }
+        }
+    }
+    ok
+}
+
+/// The camera and light, as `mesh_common.glsl`'s `Frame` block (std140: four-float rows).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Frame {
+    view_proj: [[f32; 4]; 4],
+    camera_position: [f32; 4],
+    light_direction: [f32; 4],
+    light_color: [f32; 4],
+}
+
+/// The per-draw push constants (128 bytes, see `mesh_common.glsl`).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Push {
+    model: [[f32; 4]; 4],
+    diffuse: [f32; 4],
+    specular: [f32; 4],
+    uv_transform: [f32; 4],
+    flags: [u32; 4],
+}
+
+/// A material ready to draw: its descriptor set (frame block + texture) and constants.
+struct DrawMaterial {
+    set: DescriptorSet,
+    diffuse: [f32; 4],
+    specular: [f32; 4],
+    uv_transform: [f32; 4],
+    textured: bool,
+}
+
+/// Where each mesh goes: centred, scaled so its largest side is 1.4 long (it then fits a
+/// slot even when turned), turned by `yaw` degrees about the vertical, and placed in slot
+/// `i` of `n` from left to right.
+pub fn model_matrix(mesh: &MeshObjFile, i: usize, n: usize, yaw: f32) -> Mat4 {
+    let s = mesh.stats();
+    let centre = (s.bounds_min + s.bounds_max) * 0.5;
+    let radius = ((s.bounds_max - s.bounds_min).max_element() / 1.4).max(1e-6);
+    let x = (i as f32 - (n as f32 - 1.0) * 0.5) * 2.3;
+    Mat4::from_translation(Vec3::new(x, 0.0, 0.0))
+        * Mat4::from_rotation_y(yaw.to_radians())
+        * Mat4::from_scale(Vec3::splat(1.0 / radius))
+        * Mat4::from_translation(-centre)
+}
+
+/// Draws `meshes` side by side into a `width`×`height` image (see the module docs).
+pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u32, u32)) -> Result<image::RgbaImage> {
+    let n = meshes.len().max(1);
+    // The camera: 30° vertical field of view, far enough back that n unit spheres side by
+    // side (2.3 apart) fit both across and up, looking slightly down.
+    let fov = 30f32.to_radians();
+    let aspect = width as f32 / height as f32;
+    let half_w = (n as f32 - 1.0) * 1.15 + 1.1;
+    let distance = (1.15 / (fov * 0.5).tan()).max(half_w / ((fov * 0.5).tan() * aspect)) + 1.0;
+    let eye = Vec3::new(0.0, 0.35, 1.0).normalize() * distance;
+    let view = glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y);
+    // glam's Vulkan projection: depth 0..1 and y pointing down, as Vulkan's clip space.
+    let proj = glam::camera::rh::proj::vulkan::perspective(fov, aspect, distance * 0.2, distance * 3.0);
+    let frame = Frame {
+        view_proj: (proj * view).to_cols_array_2d(),
+        camera_position: eye.extend(1.0).to_array(),
+        // Towards the light: from the upper left, in front.
+        light_direction: Vec3::new(-0.45, 0.75, 0.5).normalize().extend(0.0).to_array(),
+        light_color: Vec4::new(1.0, 0.97, 0.92, 0.18).to_array(),
+    };
+    let frame_buffer = Buffer::with_data(device, "task 7 frame", vk::BufferUsageFlags::UNIFORM_BUFFER, &[frame])?;
+    // Repeat addressing: texture coordinates outside 0..1 tile (slides, Part 1, topic 5);
+    // trilinear filtering, because tiled bricks are minified several times.
+    let sampler = Sampler::new(
+        device,
+        "task 7 sampler",
+        SamplerDesc::LINEAR_MIPMAP_LINEAR.with_address(vk::SamplerAddressMode::REPEAT),
+    )?;
+    let white = upload_srgb_with_mips(device, "white", &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))?;
+
+    // Textures, loaded once per file (the house's walls and chimney share one).
+    let mut textures: Vec<(PathBuf, Image)> = Vec::new();
+    let mut gpu = Vec::new();
+    for mesh in meshes {
+        let mut materials = Vec::new();
+        // Index len(): faces with no material (or an unknown one) draw in light grey.
+        for m in mesh.materials().iter().map(Some).chain([None]) {
+            let tex = m.and_then(|m| m.diffuse_texture.as_ref());
+            let textured = tex.is_some() && mesh.uvs().is_some();
+            let view = match tex.filter(|_| textured) {
+                Some(t) => {
+                    if !textures.iter().any(|(p, _)| *p == t.path) {
+                        let image = load_srgb_texture_with_mips(device, &t.path)?;
+                        textures.push((t.path.clone(), image));
+                    }
+                    textures.iter().find(|(p, _)| *p == t.path).map_or(white.view, |(_, i)| i.view)
+                }
+                None => white.view,
+            };
+            let set = DescriptorSet::new(
+                device,
+                "task 7 material",
+                &[
+                    Binding::Uniform {
+                        buffer: frame_buffer.raw,
+                        stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                    },
+                    Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT },
+                ],
+            )?;
+            let default_kd = if textured { [1.0; 3] } else { [0.8; 3] };
+            let kd = m.and_then(|m| m.diffuse).unwrap_or(default_kd);
+            let ks = m.and_then(|m| m.specular).unwrap_or([0.2; 3]);
+            let ns = m.and_then(|m| m.shininess).unwrap_or(32.0);
+            let o = tex.map(|t| t.options.clone()).unwrap_or_default();
+            materials.push(DrawMaterial {
+                set,
+                diffuse: [kd[0], kd[1], kd[2], 1.0],
+                specular: [ks[0], ks[1], ks[2], ns],
+                uv_transform: [o.scale[0], o.scale[1], o.offset[0], o.offset[1]],
+                textured,
+            });
+        }
+        gpu.push((GpuMesh::upload(device, mesh)?, materials));
+    }
+
+    // One pipeline per vertex layout (with and without UVs). Every material's set has the
+    // same bindings, so any of their layouts is compatible with the pipeline's.
+    let target = OffscreenTarget::new(device, "task 7", width, height, vk::Format::R8G8B8A8_SRGB, true)?;
+    let mut pipelines: Vec<(bool, GraphicsPipeline)> = Vec::new();
+    for (mesh, materials) in &gpu {
+        if pipelines.iter().any(|(uv, _)| *uv == mesh.has_uvs) {
+            continue;
+        }
+        let Some(first) = materials.first() else { continue };
+        let bindings = mesh.vertex_bindings();
+        let attributes = mesh.vertex_attributes();
+        let set_layouts = [first.set.layout];
+        let vert = if mesh.has_uvs { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
+        let desc = GraphicsDesc {
+            vertex_bindings: &bindings,
+            vertex_attributes: &attributes,
+            set_layouts: &set_layouts,
+            push_constant_bytes: std::mem::size_of::<Push>() as u32,
+            depth_format: Some(vk::Format::D32_SFLOAT),
+            // No culling: parvo's assets wind every face counter-clockwise seen from outside,
+            // but files from elsewhere often mix windings (and `--render` takes any file). The
+            // depth test hides the far side; mesh.frag lights back faces from their side.
+            cull_mode: vk::CullModeFlags::NONE,
+            ..GraphicsDesc::new("task 7 mesh", vert, shaders::MESH_FRAG, vk::Format::R8G8B8A8_SRGB)
+        };
+        pipelines.push((mesh.has_uvs, GraphicsPipeline::new(device, &desc)?));
+    }
+
+    let yaws = |i: usize| if n == 3 { [-30.0, 200.0, -32.0][i] } else { -30.0 };
+    let models: Vec<Mat4> = meshes.iter().enumerate().map(|(i, m)| model_matrix(m, i, n, yaws(i))).collect();
+    target.render("task 7 meshes", [0.55, 0.62, 0.7, 1.0], |cmd| {
+        for (i, (mesh, materials)) in gpu.iter().enumerate() {
+            let Some((_, pipeline)) = pipelines.iter().find(|(uv, _)| *uv == mesh.has_uvs) else { continue };
+            mesh.bind(device, cmd);
+            for part in &mesh.parts {
+                let m = &materials[part.material.unwrap_or(materials.len() - 1)];
+                pipeline.bind(cmd, Some(m.set.set));
+                pipeline.push(
+                    cmd,
+                    &Push {
+                        model: models[i].to_cols_array_2d(),
+                        diffuse: m.diffuse,
+                        specular: m.specular,
+                        uv_transform: m.uv_transform,
+                        flags: [u32::from(m.textured), 0, 0, 0],
+                    },
+                );
+                mesh.draw_part(device, cmd, part);
+            }
+        }
+        Ok(())
+    })?;
+    target.read_rgba8()
+}
+
+fn print_stats(mesh: &MeshObjFile) {
+    let s = mesh.stats();
+    println!(
+        "{}: {} positions, {} texcoords, {} normals -> {} vertices, {} triangles, {} objects, {} materials; \
+         bounds {:.2?}..{:.2?}; area {:.3}; loaded in {:.2} ms",
+        mesh.name(),
+        s.positions,
+        s.texcoords,
+        s.normals,
+        s.vertices,
+        s.triangles,
+        s.objects,
+        mesh.materials().len(),
+        s.bounds_min.to_array(),
+        s.bounds_max.to_array(),
+        s.surface_area,
+        s.load_time.as_secs_f64() * 1e3
+    );
+    for w in mesh.warnings() {
+        eprintln!("{w}");
+    }
+}
+
+#[allow(dead_code)] // the screenshot test includes this file for `render` only
+fn main() -> ExitCode {
+    let args = Args::parse();
+    if !args.info.is_empty() {
+        return if print_info(&args.info, args.crease) { ExitCode::SUCCESS } else { ExitCode::FAILURE };
+    }
+    lesson::main(|| {
+        let (files, out_name): (Vec<PathBuf>, String) = match &args.render {
+            Some(f) => {
+                let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
+                (vec![f.clone()], format!("task7_mesh_obj_{stem}.png"))
+            }
+            None => (ASSETS.iter().map(PathBuf::from).collect(), "task7_mesh_obj.png".into()),
+        };
+        let meshes = files.iter().map(|f| load(f, args.crease)).collect::<Result<Vec<_>>>()?;
+        meshes.iter().for_each(print_stats);
+        let device = args.common.open_device()?;
+        let refs: Vec<&MeshObjFile> = meshes.iter().collect();
+        let img = render(&device, &refs, (args.width, args.height))?;
+        save_png(&args.common.out.join(out_name), &img)?;
+        lesson::finish(&device)
+    })
+}
