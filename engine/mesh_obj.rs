@@ -285,6 +285,15 @@ impl MeshObjFile {
     }
 }
 
+/// Reads `.mtl` text held in memory (`path` names it in messages and gives the folder that
+/// texture names are relative to): the materials, and the warnings for what was skipped.
+/// [`MeshObjFile`] calls the same code for every `mtllib`.
+pub fn load_mtl_bytes(bytes: &[u8], path: &Path) -> Result<(Vec<Material>, Vec<ObjWarning>)> {
+    let mut warnings = Warnings::new();
+    let materials = mtl::load_library_bytes(bytes, path, &mut warnings)?;
+    Ok((materials, warnings.finish(&path.display().to_string())))
+}
+
 impl FromStr for MeshObjFile {
     type Err = Error;
 
