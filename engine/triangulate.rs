@@ -98,7 +98,7 @@ pub fn triangulate(points: &[DVec3]) -> Triangulation {
     let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let size2 = (hi - lo).length_squared();
     let len = newell.length();
-    if !(len > 1e-12 * size2) || !len.is_finite() {
+    if !len.is_finite() || len <= 1e-12 * size2 {
         fan(&mut out, Method::Degenerate);
         return out;
     }

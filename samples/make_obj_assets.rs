@@ -465,7 +465,7 @@ fn wood_texture() -> image::RgbaImage {
 fn window_texture() -> image::RgbaImage {
     // A white frame with a cross, and panes shading from pale sky to deeper blue.
     image::RgbaImage::from_fn(64, 64, |x, y| {
-        let frame = x < 5 || x >= 59 || y < 5 || y >= 59 || (30..34).contains(&x) || (30..34).contains(&y);
+        let frame = !(5..59).contains(&x) || !(5..59).contains(&y) || (30..34).contains(&x) || (30..34).contains(&y);
         if frame {
             rgb(0.93, 0.93, 0.9)
         } else {
@@ -480,7 +480,7 @@ fn crate_texture() -> image::RgbaImage {
     // corner shows the orientation (it reads correctly only if v is not flipped).
     image::RgbaImage::from_fn(128, 128, |x, y| {
         let (fx, fy) = (x as f32, y as f32);
-        let frame = x < 12 || x >= 116 || y < 12 || y >= 116;
+        let frame = !(12..116).contains(&x) || !(12..116).contains(&y);
         let brace = (fx - fy).abs() < 9.0;
         let letter = (16..20).contains(&x) && (16..40).contains(&y)
             || (16..32).contains(&x) && (16..20).contains(&y)
@@ -506,7 +506,7 @@ fn globe_texture() -> image::RgbaImage {
             let m = a.rem_euclid(step);
             m < w || m > step - w
         };
-        if lat.abs() < 1.2 || lon < 1.5 || lon > 358.5 {
+        if lat.abs() < 1.2 || !(1.5..=358.5).contains(&lon) {
             return rgb(0.85, 0.1, 0.1);
         }
         if (lon - 90.0).abs() < 1.5 {
