@@ -10,11 +10,12 @@
 //! a classic bug; here the triples are looked up in a hash map.
 //!
 //! Loading happens in four steps, each in its own file:
-//! 1. [`parse`](self): a line scanner checks every statement and every index (with the
-//!    file and line in every message, overflow-free relative indices, non-finite numbers);
+//! 1. `mesh_obj/parse.rs`: a line scanner checks every statement and every index (with
+//!    the file and line in every message, overflow-free relative indices, non-finite numbers);
 //! 2. [`crate::triangulate`]: faces with more than three corners are cut by ear clipping,
 //!    which is correct for concave polygons (a fan is not);
-//! 3. normals: computed where missing, smooth or flat by smoothing group or crease angle;
+//! 3. `mesh_obj/normals.rs`: normals computed where missing, smooth or flat by smoothing
+//!    group or crease angle;
 //! 4. here: triples to GPU vertices, index ranges per object/group/material, statistics.
 //!
 //! Materials (`mtllib`/`usemtl`) are read with tobj's `.mtl` parser after parvo has checked

@@ -434,3 +434,18 @@ fn bad_input_in_memory_fails_the_same_way() {
         assert!(e.to_string().contains(text), "{e}");
     }
 }
+
+/// Found by `cargo fuzz` (obj_from_str): a `Ks` after a vertical tab passed parvo's check
+/// (ASCII white-space splitting kept `\x0bKs` as one unknown word) and reached tobj, which
+/// splits on Unicode white space and panicked on its two numbers. Now the check splits the
+/// way tobj does and hands tobj the line it checked.
+#[test]
+fn fuzz_regression_vertical_tab_before_a_colour() {
+    let path = Path::new("fuzz.mtl");
+    let e = parvo::mesh_obj::load_mtl_bytes(b"newmtl a\n\t\x0b\tKs\t5 2\n", path).unwrap_err();
+    assert!(e.to_string().starts_with("fuzz.mtl:2: `Ks` needs 1 or 3 numbers"), "{e}");
+    let artifact: &[u8] = b"# Two\0\0\0\0\0es\nv 2 0 0\n\t\t\t\x0b\t\t\tKs\t\t\t5 2\n";
+    assert!(parvo::mesh_obj::load_mtl_bytes(artifact, path).is_err());
+    let (ok, _) = parvo::mesh_obj::load_mtl_bytes(b"newmtl a\n\x0bKd 0.5\n", path).unwrap();
+    assert_eq!(ok[0].diffuse, Some([0.5; 3]));
+}

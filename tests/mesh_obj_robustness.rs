@@ -80,6 +80,12 @@ const INTERESTING: &[&str] = &[
     "-o",
     "illum 99",
     "f 1 2 3 4 5 6 7 8 9 10",
+    // White space that Unicode splitting (tobj) and ASCII splitting (parvo's OBJ scanner)
+    // disagree on: vertical tab, next line, no-break space.
+    "\u{b}",
+    "\u{85}",
+    "\u{a0}",
+    "\u{b}Ks 1 2",
 ];
 
 fn corpus() -> Vec<(PathBuf, Vec<u8>)> {

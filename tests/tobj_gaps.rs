@@ -16,7 +16,13 @@ fn tobj_load(bytes: &[u8]) -> tobj::LoadResult {
 }
 
 fn unsigned_area(positions: &[f32], indices: &[u32]) -> f64 {
-    let p = |i: u32| glam::DVec3::new(positions[i as usize * 3].into(), positions[i as usize * 3 + 1].into(), positions[i as usize * 3 + 2].into());
+    let p = |i: u32| {
+        glam::DVec3::new(
+            positions[i as usize * 3].into(),
+            positions[i as usize * 3 + 1].into(),
+            positions[i as usize * 3 + 2].into(),
+        )
+    };
     indices.chunks_exact(3).map(|t| 0.5 * (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0])).length()).sum()
 }
 
@@ -50,10 +56,7 @@ fn tobj_keeps_texture_options_in_the_file_name() {
     let text = String::from_utf8(bytes).unwrap();
     let cut = &text[..text.find("newmtl grey").unwrap()];
     let (materials, _) = tobj::load_mtl_buf(&mut cut.as_bytes()).unwrap();
-    assert_eq!(
-        materials[1].diffuse_texture.as_deref(),
-        Some("-s 2 2 1 -o 0.5 0 0 -clamp off textures/my bricks.png")
-    );
+    assert_eq!(materials[1].diffuse_texture.as_deref(), Some("-s 2 2 1 -o 0.5 0 0 -clamp off textures/my bricks.png"));
     let ours = MeshObjFile::new(obj("objects_groups.obj")).unwrap();
     assert_eq!(ours.materials()[1].diffuse_texture.as_ref().unwrap().name, "textures/my bricks.png");
 }

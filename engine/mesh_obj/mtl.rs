@@ -128,11 +128,15 @@ fn sanitize(bytes: &[u8], file: &str, warnings: &mut Warnings) -> Result<(String
     for_each_line(bytes, |line, no| {
         let text = decode(line, no, file, warnings);
         let err = |message: String| Error::Obj { path: file.to_string(), line: Some(no), message };
-        let mut tokens = text.split_ascii_whitespace();
+        // Split exactly as tobj does (Unicode white space, which includes the vertical tab
+        // that ASCII splitting keeps), and hand tobj the line rebuilt from these tokens, so
+        // that what tobj parses is what was checked here. (The fuzzer found a `Ks` after a
+        // vertical tab that a different split let through to tobj's panic.)
+        let mut tokens = text.split_whitespace();
         let keyword = tokens.next().unwrap_or("");
         let rest = text.trim_start().get(keyword.len()..).unwrap_or("").trim();
         let args: Vec<&str> = tokens.collect();
-        let mut keep = text.to_string();
+        let mut keep = if rest.is_empty() { keyword.to_string() } else { format!("{keyword} {rest}") };
         match keyword {
             "" => keep.clear(),
             "newmtl" => {

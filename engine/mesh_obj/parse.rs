@@ -340,7 +340,7 @@ impl Scanner<'_> {
         let text = decode(bytes, no, &self.file, self.warnings);
         let mut tokens = text.split_ascii_whitespace();
         let Some(keyword) = tokens.next() else { return Ok(()) };
-        let rest = text.trim_start().get(keyword.len()..).unwrap_or("").trim();
+        let rest = text.trim_start_matches(|c: char| c.is_ascii_whitespace()).get(keyword.len()..).unwrap_or("").trim();
         let limit = |len: usize, what: &str| {
             if len >= MISSING as usize - 1 {
                 Err(Error::Obj {
