@@ -1,0 +1,84 @@
+//! Lesson 08: bicubic filters against the continuous kernel and against each other.
+
+mod common;
+
+#[allow(dead_code)]
+#[path = "../samples/08_bicubic.rs"]
+mod lesson08;
+
+use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
+use lesson08::{bspline_reference, error_lsb, Magnifier, Method};
+
+/// The 4-fetch B-spline matches the exact 16-tap version within the bound the hardware's
+/// sub-texel precision sets, and the 16-tap version matches the continuous kernel.
+///
+/// Bound: the sampler rounds each fetch position to 1/2^b of a texel (b =
+/// subTexelPrecisionBits), an error of at most 2^−(b+1) per axis. A bilinear result changes
+/// by at most (position error) × (largest neighbour difference, ≤ 1) per axis, so by
+/// 2·2^−(b+1) = 2^−b; the four fetches are blended with weights summing to 1, so the whole
+/// filter is off by at most 2^−b of full scale: 255/256 ≈ 0.996 LSB of an 8-bit texture at
+/// b = 8. The 16-tap filter only suffers float32 rounding (< 0.01 LSB).
+#[test]
+fn four_fetches_match_sixteen_taps_within_the_precision_bound() {
+    let device = lavapipe();
+    let card = lesson08::test_card();
+    let size = (card.width() * 16, card.height() * 16);
+    let m = Magnifier::new(&device, &card, size).unwrap();
+    let exact = m.render(Method::BSpline16, 1).unwrap().0;
+    let four = m.render(Method::BSpline4, 1).unwrap().0;
+    let truth = bspline_reference(&card, size);
+
+    let bits = device.limits().sub_texel_precision_bits;
+    let bound = 255.0 * 2f64.powi(-(bits as i32));
+    let (max4, mean4) = error_lsb(&four, |i| f64::from(exact[i]));
+    eprintln!("4-fetch vs 16-tap: max {max4:.3} LSB, mean {mean4:.4} LSB (bound {bound:.3} at {bits} bits)");
+    assert!(max4 <= bound + 0.01, "4-fetch B-spline off by {max4:.3} LSB, bound {bound:.3}");
+    let (max16, _) = error_lsb(&exact, |i| truth[i]);
+    assert!(max16 < 0.01, "16-tap B-spline off the continuous kernel by {max16} LSB");
+
+    // The comparison is not blind: bilinear filtering is far from the B-spline.
+    let bilinear = m.render(Method::Bilinear, 1).unwrap().0;
+    let (max_bl, _) = error_lsb(&bilinear, |i| truth[i]);
+    assert!(max_bl > 10.0, "bilinear is only {max_bl} LSB from the B-spline?");
+    assert_clean(&device);
+}
+
+/// On a black-to-white step, Catmull–Rom overshoots by the amount its kernel predicts and the
+/// B-spline stays inside [0, 1].
+#[test]
+fn catmull_rom_overshoots_and_the_bspline_does_not() {
+    // Black texels up to 0, white from 1 on. Sampling at offset t past texel −1 reads texels
+    // −2, −1, 0 (black) and 1 (white, weight w3(t) = (t³ − t²)/2, negative): the response dips
+    // below 0 by max over t of −w3(t) = 2/27 ≈ 0.074 (at t = 2/3). By symmetry the white side
+    // rises above 1 by the same amount.
+    let w3 = |t: f64| 0.5 * (t * t * t - t * t);
+    let predicted = (0..10_000).map(|i| -w3(f64::from(i) / 10_000.0)).fold(f64::MIN, f64::max);
+    assert!((predicted - 0.074).abs() < 0.001, "Catmull–Rom overshoot {predicted}");
+
+    let device = lavapipe();
+    let step =
+        image::RgbaImage::from_fn(8, 2, |x, _| if x < 4 { image::Rgba([0, 0, 0, 255]) } else { image::Rgba([255; 4]) });
+    let m = Magnifier::new(&device, &step, (8 * 64, 2)).unwrap();
+    let red = |data: &[f32]| data.iter().step_by(4).copied().collect::<Vec<f32>>();
+    let catmull = red(&m.render(Method::CatmullRom16, 1).unwrap().0);
+    let bspline = red(&m.render(Method::BSpline16, 1).unwrap().0);
+    let over = catmull.iter().fold(f32::MIN, |a, &b| a.max(b)) - 1.0;
+    let under = -catmull.iter().fold(f32::MAX, |a, &b| a.min(b));
+    assert!((f64::from(over) - predicted).abs() < 0.003, "overshoot {over} vs predicted {predicted}");
+    assert!((f64::from(under) - predicted).abs() < 0.003, "undershoot {under} vs predicted {predicted}");
+    assert!(bspline.iter().all(|&v| (-1e-6..=1.0 + 1e-6).contains(&v)), "the B-spline left [0, 1]");
+    assert_clean(&device);
+}
+
+/// Smooth magnified panels; 0.01 mean FLIP absorbs other CPUs' rounding. Swapping two
+/// filters (e.g. nearest for bilinear) scores far above it.
+#[test]
+fn screenshot() {
+    let device = lavapipe();
+    check_screenshot(
+        "08_bicubic",
+        &lesson08::picture(&device, 8).unwrap(),
+        Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) },
+    );
+    assert_clean(&device);
+}
