@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod buffer;
+pub mod camera;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
@@ -21,10 +22,13 @@ pub mod error;
 pub mod image;
 pub mod instance;
 pub mod lesson;
+pub mod normal_map;
 pub mod offscreen;
 pub mod pipeline;
 pub mod sampler;
 pub mod shaders;
+pub mod sphere;
+pub mod tangent_frames;
 pub mod texture;
 pub mod timer;
 
