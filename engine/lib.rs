@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod buffer;
+pub mod camera;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
@@ -22,10 +23,13 @@ pub mod image;
 pub mod image_view;
 pub mod instance;
 pub mod lesson;
+pub mod normal_map;
 pub mod offscreen;
 pub mod pipeline;
 pub mod sampler;
 pub mod shaders;
+pub mod sphere;
+pub mod tangent_frames;
 pub mod texture;
 pub mod textured_quad;
 pub mod timer;
