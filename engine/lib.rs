@@ -19,6 +19,7 @@ pub mod commands;
 pub mod descriptors;
 pub mod device;
 pub mod error;
+pub mod icosphere;
 pub mod image;
 pub mod image_view;
 pub mod instance;
@@ -33,6 +34,7 @@ pub mod tangent_frames;
 pub mod texture;
 pub mod textured_quad;
 pub mod timer;
+pub mod uv_projection;
 
 pub use ash::vk;
 pub use buffer::{Buffer, MemoryLocation};
