@@ -43,6 +43,9 @@ pub struct Device {
     pub properties: vk::PhysicalDeviceProperties,
     /// Whether `samplerAnisotropy` is enabled.
     pub anisotropy_supported: bool,
+    /// Whether `samplerMirrorClampToEdge` (Vulkan 1.2) is enabled, which
+    /// `SamplerAddressMode::MIRROR_CLAMP_TO_EDGE` needs.
+    pub mirror_clamp_supported: bool,
     debug_utils: Option<ash::ext::debug_utils::Device>,
     // Dropped by hand in `Drop`, before the device it allocates from.
     allocator: ManuallyDrop<Mutex<Allocator>>,
@@ -129,6 +132,13 @@ impl Device {
         // SAFETY: `physical` came from this instance.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
         let anisotropy_supported = supported.sampler_anisotropy == vk::TRUE;
+        let mut supported12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut supported2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut supported12);
+        // SAFETY: `physical` came from this instance; the chain points at locals.
+        unsafe { instance.raw.get_physical_device_features2(physical, &mut supported2) };
+        let mirror_clamp_supported = supported12.sampler_mirror_clamp_to_edge == vk::TRUE;
+        let mut v12 =
+            vk::PhysicalDeviceVulkan12Features::default().sampler_mirror_clamp_to_edge(mirror_clamp_supported);
         let features = vk::PhysicalDeviceFeatures::default()
             .sampler_anisotropy(anisotropy_supported)
             .fill_mode_non_solid(supported.fill_mode_non_solid == vk::TRUE);
@@ -141,7 +151,8 @@ impl Device {
         let info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_features(&features)
-            .push_next(&mut v13);
+            .push_next(&mut v13)
+            .push_next(&mut v12);
         // SAFETY: `info` points at locals that outlive the call.
         let raw = unsafe { instance.raw.create_device(physical, &info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue 0 of a family we created.
@@ -172,6 +183,7 @@ impl Device {
             queue_family,
             properties,
             anisotropy_supported,
+            mirror_clamp_supported,
             debug_utils,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
         }))

@@ -107,6 +107,20 @@ impl Sampler {
                 ));
             }
         }
+        if desc.address.contains(&vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE) && !device.mirror_clamp_supported {
+            return Err(Error::Unsupported {
+                what: format!("MIRROR_CLAMP_TO_EDGE addressing (samplerMirrorClampToEdge) for sampler {name}"),
+                device: device.name(),
+                fix: "use MIRRORED_REPEAT or CLAMP_TO_EDGE".into(),
+            });
+        }
+        let max_bias = device.limits().max_sampler_lod_bias;
+        if !(-max_bias..=max_bias).contains(&desc.lod_bias) {
+            return Err(Error::invalid(
+                format!("LOD bias of sampler {name}"),
+                format!("{} must be between -{max_bias} and {max_bias} (maxSamplerLodBias)", desc.lod_bias),
+            ));
+        }
         // Written so that a NaN bound is rejected too.
         if desc.min_lod.is_nan() || desc.max_lod.is_nan() || desc.min_lod > desc.max_lod {
             return Err(Error::invalid(

@@ -1,0 +1,407 @@
+//! Mip chains: level sizes, memory, an exact CPU box filter, and what the GPU blit chain needs.
+//!
+//! A mip chain (*multum in parvo*, "much in little") stores the texture again at half the
+//! size, and again, down to 1×1. Each dimension halves and is **clamped at 1**, so a 256×64
+//! texture has 9 levels (256×64, 128×32, …, 4×1, 2×1, 1×1): the level count is set by the
+//! largest dimension, `floor(log2(max(w, h, d))) + 1`. The whole chain costs about one third
+//! more memory than level 0 (1/4 + 1/16 + … = 1/3 for 2D).
+//!
+//! Two ways to fill the levels:
+//! * **The GPU blit chain** (lesson 06 writes the loop out): `vkCmdBlitImage` from level
+//!   `i − 1` into level `i` with a linear filter. Fast, but it takes *one bilinear sample per
+//!   destination texel*: when a size is odd (255 → 127) the 2×2 footprint no longer covers
+//!   the source, and some source texels get no weight at all. [`check_blit_support`] checks
+//!   the format first.
+//! * **The exact area filter** ([`MipChain::build`]): every destination texel is the mean of
+//!   exactly the source area it covers. For even sizes that is the 2×2 box; for odd sizes
+//!   each destination texel overlaps three source texels with the polyphase weights
+//!   `(m − i, m, i + 1) / (2m + 1)` (Guthe and Heckbert, NVIDIA TR-01838-001). It works in
+//!   **linear light** for sRGB textures (averaging sRGB codes makes a black/white checker
+//!   128 instead of the correct 187/188), and it renormalises normal maps.
+//!
+//! The chain is kept in `f32` between levels, so each level is computed from the previous
+//! one without 8-bit rounding; it is encoded to bytes only for upload.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::buffer::{Buffer, MemoryLocation};
+use crate::device::Device;
+use crate::error::{Error, Result};
+use crate::image::{texel_size, Image};
+
+/// Number of levels of a full chain: `floor(log2(largest dimension)) + 1`.
+pub fn level_count(width: u32, height: u32, depth: u32) -> u32 {
+    32 - width.max(height).max(depth).max(1).leading_zeros()
+}
+
+/// Size of level `level` of a `width`×`height`×`depth` texture: halve, clamp at 1.
+pub fn level_extent(width: u32, height: u32, depth: u32, level: u32) -> [u32; 3] {
+    [(width >> level).max(1), (height >> level).max(1), (depth >> level).max(1)]
+}
+
+/// Sizes of every level of a full chain, level 0 first.
+pub fn level_extents(width: u32, height: u32, depth: u32) -> Vec<[u32; 3]> {
+    (0..level_count(width, height, depth)).map(|l| level_extent(width, height, depth, l)).collect()
+}
+
+/// Memory of a texture without and with its mip chain (and, for comparison, as a RIP map).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MipMemory {
+    /// Bytes of level 0 alone.
+    pub base_bytes: u64,
+    /// Bytes of the full mip chain, level 0 included.
+    pub chain_bytes: u64,
+}
+
+impl MipMemory {
+    /// The full chain relative to level 0 alone (4/3 ≈ 1.33 for large 2D textures, 8/7 for 3D).
+    pub fn ratio(&self) -> f64 {
+        self.chain_bytes as f64 / self.base_bytes as f64
+    }
+}
+
+/// Memory of a `width`×`height`×`depth` texture of `texel_bytes`-byte texels, with and
+/// without its chain. These are the texel bytes; a driver may add alignment padding (compare
+/// [`Image::memory_bytes`]).
+pub fn memory(width: u32, height: u32, depth: u32, texel_bytes: u32) -> MipMemory {
+    let bytes = |e: [u32; 3]| u64::from(e[0]) * u64::from(e[1]) * u64::from(e[2]) * u64::from(texel_bytes);
+    let extents = level_extents(width, height, depth);
+    MipMemory { base_bytes: bytes(extents[0]), chain_bytes: extents.iter().map(|&e| bytes(e)).sum() }
+}
+
+/// Bytes of a 2D **RIP map** (the slide's model of anisotropic filtering): every combination
+/// of a horizontal and a vertical halving, `w/2^i × h/2^j` for all `i`, `j` (256×256,
+/// 256×128, 128×256, 128×128, …). It is `(Σ 2^-i)(Σ 2^-j) ≈ 2 × 2 = 4` times level 0, against
+/// 4/3 for mipmaps. Real GPUs take several samples along the footprint instead.
+pub fn rip_map_bytes(width: u32, height: u32, texel_bytes: u32) -> u64 {
+    let widths: Vec<u64> = (0..level_count(width, 1, 1)).map(|i| u64::from((width >> i).max(1))).collect();
+    let heights: Vec<u64> = (0..level_count(height, 1, 1)).map(|j| u64::from((height >> j).max(1))).collect();
+    widths.iter().map(|w| heights.iter().map(|h| w * h).sum::<u64>()).sum::<u64>() * u64::from(texel_bytes)
+}
+
+/// What the texel values mean, which decides how they may be averaged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterMode {
+    /// Linear data (`*_UNORM` colours, masks, heights): average the codes directly.
+    Unorm,
+    /// sRGB colour (`*_SRGB`): decode to linear light, average, encode again. Alpha is linear.
+    Srgb,
+    /// A tangent-space normal map in `*_UNORM`: decode `n = 2c − 1`, average, renormalise,
+    /// encode `c = (n + 1) / 2`. The length before renormalising (< 1 where normals disagree)
+    /// is kept in the chain as a roughness measure (Toksvig).
+    NormalMap,
+}
+
+/// One level of a [`MipChain`]: `f32` RGBA texels, x fastest, then y, then z.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MipLevel {
+    /// Width, height and depth in texels.
+    pub extent: [u32; 3],
+    /// Texel values in linear light (sRGB decoded; normal maps as unnormalised vectors, `w` alpha).
+    pub texels: Vec<[f32; 4]>,
+}
+
+impl MipLevel {
+    /// Number of texels.
+    pub fn len(&self) -> usize {
+        self.texels.len()
+    }
+
+    /// Whether the level holds no texels (never true for a level made by parvo).
+    pub fn is_empty(&self) -> bool {
+        self.texels.is_empty()
+    }
+
+    /// The texel at (x, y, z).
+    pub fn texel(&self, x: u32, y: u32, z: u32) -> [f32; 4] {
+        let [w, h, _] = self.extent;
+        self.texels[((z * h + y) * w + x) as usize]
+    }
+}
+
+/// A full mip chain made on the CPU with the exact area filter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MipChain {
+    /// How the texels were averaged (and how [`MipChain::to_bytes`] encodes them).
+    pub mode: FilterMode,
+    /// Level 0 first, down to 1×1×1.
+    pub levels: Vec<MipLevel>,
+}
+
+/// sRGB transfer function, decode: code 0..=255 to linear light 0..=1 (IEC 61966-2-1).
+pub fn srgb_to_linear(code: u8) -> f32 {
+    let c = f64::from(code) / 255.0;
+    (if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }) as f32
+}
+
+/// sRGB transfer function, encode: linear light to the nearest code (clamped to 0..=255).
+pub fn linear_to_srgb(linear: f32) -> u8 {
+    let l = f64::from(linear).clamp(0.0, 1.0);
+    let c = if l <= 0.0031308 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 };
+    (c * 255.0).round() as u8
+}
+
+/// A linear value 0..=1 to the nearest 8-bit UNORM code.
+pub fn unorm_to_u8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Exact area weights for resampling one axis of `src` texels down to `dst` texels.
+///
+/// Destination texel `i` covers the source interval `[i·src/dst, (i+1)·src/dst)`; each
+/// source texel `j` gets the length of its overlap with that interval divided by the
+/// interval's length, so the weights of each destination texel sum to 1 and every source
+/// texel's total contribution is proportional to its size (no texel is lost or counted
+/// twice). For `src = 2·dst` this is the 2×2 box (½, ½); for `src = 2m + 1`, `dst = m`
+/// it gives the polyphase weights `(m − i, m, i + 1) / (2m + 1)`.
+pub fn area_weights(src: u32, dst: u32) -> Vec<Vec<(u32, f64)>> {
+    let scale = f64::from(src) / f64::from(dst);
+    (0..dst)
+        .map(|i| {
+            let (lo, hi) = (f64::from(i) * scale, f64::from(i + 1) * scale);
+            let first = lo.floor() as u32;
+            let last = (hi.ceil() as u32).min(src);
+            (first..last)
+                .filter_map(|j| {
+                    let overlap = hi.min(f64::from(j + 1)) - lo.max(f64::from(j));
+                    (overlap > 0.0).then_some((j, overlap / scale))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Resamples `texels` (`extent`, x fastest) to `dst` with the separable area filter, in f64.
+fn area_resample(texels: &[[f64; 4]], extent: [u32; 3], dst: [u32; 3]) -> Vec<[f64; 4]> {
+    let mut cur = texels.to_vec();
+    let mut size = extent;
+    for axis in 0..3 {
+        if size[axis] == dst[axis] {
+            continue;
+        }
+        let weights = area_weights(size[axis], dst[axis]);
+        let mut next_size = size;
+        next_size[axis] = dst[axis];
+        let [nw, nh, nd] = next_size;
+        let mut next = vec![[0.0f64; 4]; (nw * nh * nd) as usize];
+        for z in 0..nd {
+            for y in 0..nh {
+                for x in 0..nw {
+                    let out_index = ((z * nh + y) * nw + x) as usize;
+                    let i = [x, y, z][axis];
+                    let mut acc = [0.0f64; 4];
+                    for &(j, w) in &weights[i as usize] {
+                        let mut src = [x, y, z];
+                        src[axis] = j;
+                        let t = cur[((src[2] * size[1] + src[1]) * size[0] + src[0]) as usize];
+                        for c in 0..4 {
+                            acc[c] += w * t[c];
+                        }
+                    }
+                    next[out_index] = acc;
+                }
+            }
+        }
+        cur = next;
+        size = next_size;
+    }
+    cur
+}
+
+/// Decodes 8-bit RGBA texels to linear values according to `mode`.
+fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
+    bytes
+        .chunks_exact(4)
+        .map(|t| match mode {
+            FilterMode::Unorm => [t[0], t[1], t[2], t[3]].map(|c| f32::from(c) / 255.0),
+            FilterMode::Srgb => {
+                [srgb_to_linear(t[0]), srgb_to_linear(t[1]), srgb_to_linear(t[2]), f32::from(t[3]) / 255.0]
+            }
+            FilterMode::NormalMap => {
+                let n = |c: u8| f32::from(c) / 255.0 * 2.0 - 1.0;
+                [n(t[0]), n(t[1]), n(t[2]), f32::from(t[3]) / 255.0]
+            }
+        })
+        .collect()
+}
+
+impl MipChain {
+    /// Builds the full chain from level 0 given as tightly packed 8-bit RGBA texels
+    /// (`extent` = width, height, depth), each level from the previous one with the exact
+    /// area filter, in linear light for [`FilterMode::Srgb`].
+    pub fn build(rgba8: &[u8], extent: [u32; 3], mode: FilterMode) -> Result<Self> {
+        let [w, h, d] = extent;
+        let count = u64::from(w) * u64::from(h) * u64::from(d);
+        if count == 0 || rgba8.len() as u64 != count * 4 {
+            return Err(Error::invalid(
+                "mip chain level 0",
+                format!("{} bytes for {w}x{h}x{d} RGBA8 texels (expected {})", rgba8.len(), count * 4),
+            ));
+        }
+        Ok(Self::from_level0(MipLevel { extent, texels: decode(rgba8, mode) }, mode))
+    }
+
+    /// Builds the chain from an already decoded level 0 (linear values; normal vectors for
+    /// [`FilterMode::NormalMap`]).
+    pub fn from_level0(level0: MipLevel, mode: FilterMode) -> Self {
+        let [w, h, d] = level0.extent;
+        let mut levels = vec![level0];
+        for l in 1..level_count(w, h, d) {
+            let prev = &levels[levels.len() - 1];
+            let wide: Vec<[f64; 4]> = prev.texels.iter().map(|t| t.map(f64::from)).collect();
+            let dst = level_extent(w, h, d, l);
+            let texels = area_resample(&wide, prev.extent, dst).into_iter().map(|t| t.map(|c| c as f32)).collect();
+            levels.push(MipLevel { extent: dst, texels });
+        }
+        MipChain { mode, levels }
+    }
+
+    /// Level `level` encoded as 8-bit RGBA bytes, ready for [`crate::texture::upload`]: sRGB
+    /// encoded for [`FilterMode::Srgb`], renormalised and mapped to `(n + 1) / 2` for
+    /// [`FilterMode::NormalMap`].
+    pub fn level_bytes(&self, level: usize) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.levels[level].len() * 4);
+        for t in &self.levels[level].texels {
+            match self.mode {
+                FilterMode::Unorm => out.extend(t.map(unorm_to_u8)),
+                FilterMode::Srgb => {
+                    out.extend([linear_to_srgb(t[0]), linear_to_srgb(t[1]), linear_to_srgb(t[2]), unorm_to_u8(t[3])])
+                }
+                FilterMode::NormalMap => {
+                    let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
+                    let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
+                    out.extend([c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(t[3])]);
+                }
+            }
+        }
+        out
+    }
+
+    /// Every level encoded as bytes (see [`MipChain::level_bytes`]), level 0 first.
+    pub fn to_bytes(&self) -> Vec<Vec<u8>> {
+        (0..self.levels.len()).map(|l| self.level_bytes(l)).collect()
+    }
+
+    /// For a normal map: the length of each averaged normal of `level` before renormalising
+    /// (1 where the normals agreed, smaller where they spread: Toksvig's roughness measure).
+    pub fn normal_lengths(&self, level: usize) -> Vec<f32> {
+        self.levels[level].texels.iter().map(|t| (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()).collect()
+    }
+}
+
+/// The f64 **reference** for level `level`: the mean of level 0 over exactly the area each
+/// texel of that level covers, computed directly from level 0 in one step (not level by
+/// level). Values are linear (decoded as `mode` says). Used to measure every generator.
+pub fn area_reference(rgba8: &[u8], extent: [u32; 3], mode: FilterMode, level: u32) -> Vec<[f64; 4]> {
+    let base: Vec<[f64; 4]> = decode(rgba8, mode).into_iter().map(|t| t.map(f64::from)).collect();
+    area_resample(&base, extent, level_extent(extent[0], extent[1], extent[2], level))
+}
+
+/// Fails with a clear error unless `format` can be the source and destination of a
+/// linearly filtered `vkCmdBlitImage`, which the GPU blit chain needs.
+pub fn check_blit_support(device: &Device, format: vk::Format) -> Result<()> {
+    let needed = vk::FormatFeatureFlags::BLIT_SRC
+        | vk::FormatFeatureFlags::BLIT_DST
+        | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
+    let have = device.format_properties(format).optimal_tiling_features;
+    if have.contains(needed) {
+        Ok(())
+    } else {
+        Err(Error::Unsupported {
+            what: format!("linear blits from and to {format:?} (has {have:?})"),
+            device: device.name(),
+            fix: "generate the chain on the CPU with MipChain::build and upload every level".into(),
+        })
+    }
+}
+
+/// Copies mip level `level` of `image` (layer 0) back to the CPU as tightly packed texels.
+///
+/// The image must be in `layout` (usually `SHADER_READ_ONLY_OPTIMAL`); it is moved to
+/// `TRANSFER_SRC_OPTIMAL` for the copy and back to `layout` afterwards.
+pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::ImageLayout) -> Result<Vec<u8>> {
+    let texel = texel_size(image.desc.format)
+        .ok_or_else(|| Error::invalid("mip readback", format!("{:?} has no known texel size", image.desc.format)))?;
+    if level >= image.desc.mip_levels {
+        return Err(Error::invalid(
+            "mip readback",
+            format!("level {level} of image {} with {} levels", image.desc.name, image.desc.mip_levels),
+        ));
+    }
+    let e = image.level_extent(level);
+    let bytes = u64::from(e.width) * u64::from(e.height) * u64::from(e.depth) * u64::from(texel);
+    let staging = Buffer::new(
+        device,
+        &format!("{} level {level} readback", image.desc.name),
+        bytes,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        MemoryLocation::GpuToCpu,
+    )?;
+    let range = image.level_range(level);
+    device.submit_once(&format!("read level {level} of {}", image.desc.name), |cmd| {
+        // Whatever wrote or sampled the level last (a blit, a copy, a shader) must finish
+        // before the copy reads it.
+        image.barrier(
+            cmd,
+            range,
+            (layout, vk::ImageLayout::TRANSFER_SRC_OPTIMAL),
+            (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_WRITE),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
+        );
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: level,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(e);
+        // SAFETY: the level is in TRANSFER_SRC_OPTIMAL and the buffer holds exactly its texels.
+        unsafe {
+            device.raw.cmd_copy_image_to_buffer(
+                cmd,
+                image.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                staging.raw,
+                &[region],
+            )
+        };
+        // Back to the caller's layout; later shader reads wait for the copy's read to finish.
+        image.barrier(
+            cmd,
+            range,
+            (vk::ImageLayout::TRANSFER_SRC_OPTIMAL, layout),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
+            (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ),
+        );
+        Ok(())
+    })?;
+    Ok(staging.read()?.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slide_chain_has_nine_levels() {
+        let sizes: Vec<[u32; 2]> = level_extents(256, 64, 1).iter().map(|e| [e[0], e[1]]).collect();
+        assert_eq!(sizes, [[256, 64], [128, 32], [64, 16], [32, 8], [16, 4], [8, 2], [4, 1], [2, 1], [1, 1]]);
+    }
+
+    #[test]
+    fn odd_weights_are_polyphase() {
+        // 7 -> 3: m = 3, weights (m - i, m, i + 1) / 7.
+        let w = area_weights(7, 3);
+        let expect = [[3.0, 3.0, 1.0], [2.0, 3.0, 2.0], [1.0, 3.0, 3.0]];
+        for (i, row) in w.iter().enumerate() {
+            assert_eq!(row.len(), 3);
+            for (k, &(j, wt)) in row.iter().enumerate() {
+                assert_eq!(j, 2 * i as u32 + k as u32);
+                assert!((wt - expect[i][k] / 7.0).abs() < 1e-12, "{i} {k} {wt}");
+            }
+        }
+    }
+}

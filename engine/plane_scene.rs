@@ -1,0 +1,293 @@
+//! The tilted-plane scene: the classic picture for minification, mipmaps and anisotropy.
+//!
+//! A textured ground plane runs from under the camera to a far horizon. Near the bottom of
+//! the image one texel covers several pixels (magnification); towards the horizon one pixel
+//! covers many texels, and more along the view direction than across it (an anisotropic
+//! footprint). Without mipmaps that region flickers and shows moiré; with mipmaps it blurs;
+//! anisotropic filtering keeps the detail across the view direction.
+//!
+//! The GPU side (`shaders-glsl/plane.frag`) finds each pixel's texture coordinate by
+//! intersecting the view ray with the plane. [`PlaneCamera::uv_at`] does the same on the
+//! CPU for any point of a pixel, so [`ground_truth`] can average the texture over each
+//! pixel's exact footprint. Lessons 06 and 07 and `report_filtering` share this scene.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::descriptors::{Binding, DescriptorSet};
+use crate::device::Device;
+use crate::error::Result;
+use crate::image::Image;
+use crate::mip_chain::{linear_to_srgb, srgb_to_linear};
+use crate::offscreen::OffscreenTarget;
+use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::reference_sampler::{supersample_pixel, RefImage};
+use crate::sampler::{Sampler, SamplerDesc};
+use crate::shaders;
+
+/// Where the camera is and how the texture lies on the plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneCamera {
+    /// Eye height above the plane (world units).
+    pub height: f32,
+    /// Vertical field of view in degrees.
+    pub fov_y_deg: f32,
+    /// How far the camera looks down from the horizontal, in degrees.
+    pub pitch_deg: f32,
+    /// Texture repeats per world unit (REPEAT addressing tiles it).
+    pub repeats_per_unit: f32,
+    /// The plane ends at this distance from the eye (beyond it: sky). Keeping it finite keeps
+    /// the farthest footprints a few dozen texels long, so the ground truth stays exact.
+    pub far: f32,
+}
+
+impl PlaneCamera {
+    /// The course's classic view: low camera, looking slightly down, plane to a far horizon.
+    pub const CLASSIC: PlaneCamera =
+        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 60.0 };
+
+    /// The texture coordinate seen at the continuous pixel position `(x, y)` of a
+    /// `width`×`height` image (pixel centres are at `+0.5`), or `None` for sky.
+    pub fn uv_at(&self, x: f64, y: f64, width: u32, height: u32) -> Option<[f64; 2]> {
+        let ndc = [x / f64::from(width) * 2.0 - 1.0, y / f64::from(height) * 2.0 - 1.0];
+        let tan = (f64::from(self.fov_y_deg).to_radians() * 0.5).tan();
+        let aspect = f64::from(width) / f64::from(height);
+        let d = [ndc[0] * tan * aspect, -ndc[1] * tan, 1.0];
+        let p = f64::from(self.pitch_deg).to_radians();
+        let w = [d[0], d[1] * p.cos() - d[2] * p.sin(), d[1] * p.sin() + d[2] * p.cos()];
+        if w[1] >= 0.0 {
+            return None;
+        }
+        let t = f64::from(self.height) / -w[1];
+        let len = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        if t * len > f64::from(self.far) {
+            return None;
+        }
+        let s = f64::from(self.repeats_per_unit);
+        Some([w[0] * t * s, w[2] * t * s])
+    }
+
+    fn push(&self, width: u32, height: u32, max_aniso: f32) -> PlanePush {
+        let tan = (self.fov_y_deg.to_radians() * 0.5).tan();
+        PlanePush {
+            camera: [self.height, tan, width as f32 / height as f32, self.pitch_deg.to_radians()],
+            plane: [self.repeats_per_unit, self.far, max_aniso, 0.0],
+            target: [width as f32, height as f32, 0.0, 0.0],
+            sky: SKY_LINEAR,
+        }
+    }
+}
+
+/// The sky colour above the far edge, in linear light (a pale blue).
+pub const SKY_LINEAR: [f32; 4] = [0.45, 0.6, 0.85, 1.0];
+
+/// The push constants of `plane.frag` (four `vec4`s).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct PlanePush {
+    camera: [f32; 4],
+    plane: [f32; 4],
+    target: [f32; 4],
+    sky: [f32; 4],
+}
+
+/// How the plane's fragment shader filters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shading {
+    /// One `texture()` call: the sampler's filters, mip mode and hardware anisotropy decide.
+    Hardware,
+    /// The N-sample anisotropic scheme written out in the shader, with at most this many
+    /// trilinear samples along the footprint's major axis (use a trilinear sampler).
+    ShaderAnisotropic(u32),
+}
+
+/// The plane scene rendered into an sRGB target of a fixed size, with one texture.
+pub struct PlaneScene<'a> {
+    /// The camera.
+    pub camera: PlaneCamera,
+    /// The render target (`R8G8B8A8_SRGB`: the shader's linear output is encoded on write).
+    pub target: OffscreenTarget,
+    texture: &'a Image,
+    hardware: GraphicsPipeline,
+    shader_aniso: GraphicsPipeline,
+    device: Arc<Device>,
+    // Only its layout is used (compatible with every set made in `render`); freed last.
+    _layout_set: DescriptorSet,
+    _layout_sampler: Sampler,
+}
+
+impl<'a> PlaneScene<'a> {
+    /// Builds both pipelines and a `width`×`height` target for `texture` (an sRGB texture,
+    /// ideally with a mip chain).
+    pub fn new(
+        device: &Arc<Device>,
+        texture: &'a Image,
+        (width, height): (u32, u32),
+        camera: PlaneCamera,
+    ) -> Result<Self> {
+        let format = vk::Format::R8G8B8A8_SRGB;
+        let layout_sampler = Sampler::new(device, "plane layout sampler", SamplerDesc::LINEAR)?;
+        let layout_set = DescriptorSet::new(
+            device,
+            "plane layout set",
+            &[Binding::Texture {
+                view: texture.view,
+                sampler: layout_sampler.raw,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+            }],
+        )?;
+        let make = |name: &str, frag: &[u32]| {
+            GraphicsPipeline::new(
+                device,
+                &GraphicsDesc {
+                    set_layouts: &[layout_set.layout],
+                    push_constant_bytes: std::mem::size_of::<PlanePush>() as u32,
+                    ..GraphicsDesc::new(name, shaders::FULLSCREEN_TRIANGLE_VERT, frag, format)
+                },
+            )
+        };
+        let hardware = make("plane (hardware filtering)", shaders::PLANE_FRAG_HARDWARE)?;
+        let shader_aniso = make("plane (shader anisotropy)", shaders::PLANE_FRAG_SHADER_ANISO)?;
+        let target = OffscreenTarget::new(device, "plane target", width, height, format, false)?;
+        Ok(PlaneScene {
+            camera,
+            target,
+            texture,
+            hardware,
+            shader_aniso,
+            device: device.clone(),
+            _layout_set: layout_set,
+            _layout_sampler: layout_sampler,
+        })
+    }
+
+    /// Renders `frames` times (the first `warmup` untimed, to let lavapipe compile the shader),
+    /// reads the image back and returns it with the GPU milliseconds of each timed frame.
+    pub fn render_timed(
+        &self,
+        sampler: &Sampler,
+        shading: Shading,
+        warmup: u32,
+        frames: u32,
+    ) -> Result<(image::RgbaImage, Vec<f64>)> {
+        let set = DescriptorSet::new(
+            &self.device,
+            "plane set",
+            &[Binding::Texture {
+                view: self.texture.view,
+                sampler: sampler.raw,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+            }],
+        )?;
+        let (w, h) = self.target.size();
+        let (pipeline, max_aniso) = match shading {
+            Shading::Hardware => (&self.hardware, 1.0),
+            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+        };
+        let push = self.camera.push(w, h, max_aniso);
+        let mut times = Vec::new();
+        for frame in 0..warmup + frames.max(1) {
+            let ms = self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
+                pipeline.bind(cmd, Some(set.set));
+                pipeline.push(cmd, &push);
+                crate::commands::draw(&self.device, cmd, 3);
+                Ok(())
+            })?;
+            if frame >= warmup {
+                times.push(ms);
+            }
+        }
+        Ok((self.target.read_rgba8()?, times))
+    }
+
+    /// Renders once and returns the image.
+    pub fn render(&self, sampler: &Sampler, shading: Shading) -> Result<image::RgbaImage> {
+        Ok(self.render_timed(sampler, shading, 0, 1)?.0)
+    }
+}
+
+/// The median of some timings (NaN for none).
+pub fn median(times: &[f64]) -> f64 {
+    let mut t = times.to_vec();
+    t.sort_by(f64::total_cmp);
+    match t.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => t[n / 2],
+        n => 0.5 * (t[n / 2 - 1] + t[n / 2]),
+    }
+}
+
+/// The plane's texture: a `size`×`size` sRGB checker of 16 cells per side in two warm tones,
+/// with a dark one-texel grid line at every cell border and a fine 2-texel stripe pattern
+/// in every other cell: detail that aliases visibly when minified without mipmaps.
+pub fn plane_texture(size: u32) -> image::RgbaImage {
+    let cell = (size / 16).max(2);
+    image::RgbaImage::from_fn(size, size, |x, y| {
+        let (cx, cy) = (x / cell, y / cell);
+        if x % cell == 0 || y % cell == 0 {
+            return image::Rgba([40, 30, 25, 255]);
+        }
+        if (cx + cy) % 2 == 0 {
+            image::Rgba([225, 200, 150, 255])
+        } else if (x / 2) % 2 == 0 {
+            image::Rgba([150, 60, 40, 255])
+        } else {
+            image::Rgba([200, 120, 70, 255])
+        }
+    })
+}
+
+/// The supersampled **ground truth** of the scene: every pixel is the mean of level 0 of
+/// `texture` (8-bit sRGB, decoded to linear light, bilinear, REPEAT) over the pixel's exact
+/// footprint, with `n`×`n` samples per pixel where `n` grows with the footprint (at least
+/// 4, up to 32, about two samples per texel the footprint spans). Encoded to sRGB.
+pub fn ground_truth(camera: &PlaneCamera, texture: &image::RgbaImage, (width, height): (u32, u32)) -> image::RgbaImage {
+    let (tw, th) = texture.dimensions();
+    let texels: Vec<[f32; 4]> = texture
+        .pixels()
+        .map(|p| [srgb_to_linear(p[0]), srgb_to_linear(p[1]), srgb_to_linear(p[2]), f32::from(p[3]) / 255.0])
+        .collect();
+    let image = RefImage { dims: 2, levels: vec![([tw, th, 1], texels)] };
+    let sky = SKY_LINEAR.map(f64::from);
+    let address = [vk::SamplerAddressMode::REPEAT; 3];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(8) as u32;
+    let mut rows: Vec<Vec<u8>> = vec![Vec::new(); height as usize];
+    std::thread::scope(|scope| {
+        let chunks: Vec<_> = rows.chunks_mut(height.div_ceil(threads) as usize).enumerate().collect();
+        for (c, chunk) in chunks {
+            let image = &image;
+            let start = c as u32 * height.div_ceil(threads);
+            scope.spawn(move || {
+                for (r, row) in chunk.iter_mut().enumerate() {
+                    let py = f64::from(start + r as u32);
+                    for px in 0..width {
+                        let px = f64::from(px);
+                        // Footprint length in texels, from the pixel's corners.
+                        let corners =
+                            [(px, py), (px + 1.0, py), (px, py + 1.0)].map(|(x, y)| camera.uv_at(x, y, width, height));
+                        let n = match corners {
+                            [Some(a), Some(b), Some(c)] => {
+                                let l = |p: [f64; 2], q: [f64; 2]| {
+                                    ((p[0] - q[0]) * f64::from(tw)).abs().max(((p[1] - q[1]) * f64::from(th)).abs())
+                                };
+                                (2.0 * l(a, b).max(l(a, c))).ceil().clamp(4.0, 32.0) as u32
+                            }
+                            _ => 8,
+                        };
+                        let v =
+                            supersample_pixel(image, address, px, py, n, |x, y| camera.uv_at(x, y, width, height), sky);
+                        row.extend([
+                            linear_to_srgb(v[0] as f32),
+                            linear_to_srgb(v[1] as f32),
+                            linear_to_srgb(v[2] as f32),
+                            255,
+                        ]);
+                    }
+                }
+            });
+        }
+    });
+    let bytes: Vec<u8> = rows.into_iter().flatten().collect();
+    image::RgbaImage::from_raw(width, height, bytes).unwrap_or_else(|| image::RgbaImage::new(width, height))
+}

@@ -1,0 +1,8 @@
+#version 450
+// One triangle that covers the whole target: vertices (-1,-1), (3,-1), (-1,3) in clip space.
+// No vertex buffer; the fragment shader works from gl_FragCoord (pixel centres x + 0.5).
+
+void main() {
+    vec2 p = vec2((gl_VertexIndex << 1) & 2, gl_VertexIndex & 2);
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

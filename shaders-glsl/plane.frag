@@ -1,0 +1,52 @@
+#version 450
+// The tilted-plane scene (lessons 06, 07 and the filtering report): a textured ground plane
+// from under the camera to a far horizon, found per pixel by intersecting the view ray with
+// the plane y = 0. engine/plane_scene.rs computes the same mapping on the CPU.
+//
+// HARDWARE:     texture(): the sampler decides (filters, mip mode, hardware anisotropy).
+// SHADER_ANISO: the N-sample scheme of the Vulkan spec's note, written out: N = ceil(eta)
+//               trilinear samples along the footprint's major axis at LOD log2(rho_max/eta).
+// @variant HARDWARE HARDWARE=1
+// @variant SHADER_ANISO SHADER_ANISO=1
+
+layout(set = 0, binding = 0) uniform sampler2D tex;
+
+layout(push_constant) uniform Push {
+    vec4 camera; // height above the plane, tan(fov_y / 2), aspect (w / h), pitch (radians, down)
+    vec4 plane;  // texture repeats per world unit, far distance, max anisotropy (shader), unused
+    vec4 target; // width, height, unused, unused
+    vec4 sky;    // colour above the horizon (linear)
+} push;
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec2 ndc = gl_FragCoord.xy / push.target.xy * 2.0 - 1.0;
+    // Camera space: x right, y up, z forward; screen y points down.
+    vec3 d = vec3(ndc.x * push.camera.y * push.camera.z, -ndc.y * push.camera.y, 1.0);
+    float cp = cos(push.camera.w), sp = sin(push.camera.w);
+    vec3 w = vec3(d.x, d.y * cp - d.z * sp, d.y * sp + d.z * cp); // pitched down
+    // Compute uv everywhere (also above the horizon) so that the 2x2-quad derivatives of the
+    // pixels that do show the plane are never taken across a discarded neighbour.
+    float t = push.camera.x / max(-w.y, 1e-6);
+    vec2 uv = vec2(w.x, w.z) * t * push.plane.x;
+    bool hit = w.y < 0.0 && t * length(w) <= push.plane.y;
+#ifdef HARDWARE
+    vec4 c = texture(tex, uv);
+#else
+    vec2 ts = vec2(textureSize(tex, 0));
+    vec2 ddx = dFdx(uv), ddy = dFdy(uv);
+    float rx = length(ddx * ts), ry = length(ddy * ts);
+    float rmax = max(rx, ry), rmin = max(min(rx, ry), 1e-20);
+    float eta = min(rmax / rmin, push.plane.z);
+    float n = ceil(eta);
+    float lod = log2(rmax / eta);
+    vec2 major = rx >= ry ? ddx : ddy;
+    vec4 c = vec4(0.0);
+    for (float i = 0.0; i < n; i += 1.0) {
+        c += textureLod(tex, uv + major * ((i + 0.5) / n - 0.5), lod);
+    }
+    c /= n;
+#endif
+    out_color = hit ? vec4(c.rgb, 1.0) : push.sky;
+}
