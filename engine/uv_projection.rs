@@ -116,7 +116,13 @@ mod tests {
     fn seam_split_duplicates_only_straddling_vertices() {
         // Two triangles: one straddles the seam, one does not.
         let mut pos = vec![Vec3::ZERO; 5];
-        let mut uv = vec![Vec2::new(0.95, 0.5), Vec2::new(0.05, 0.5), Vec2::new(0.97, 0.6), Vec2::new(0.4, 0.5), Vec2::new(0.45, 0.6)];
+        let mut uv = vec![
+            Vec2::new(0.95, 0.5),
+            Vec2::new(0.05, 0.5),
+            Vec2::new(0.97, 0.6),
+            Vec2::new(0.4, 0.5),
+            Vec2::new(0.45, 0.6),
+        ];
         let mut idx = vec![0, 1, 2, 1, 3, 4];
         assert_eq!(split_seam(&mut pos, &mut uv, &mut idx), 1);
         assert_eq!(idx, vec![0, 5, 2, 1, 3, 4]);
