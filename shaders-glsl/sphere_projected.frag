@@ -37,8 +37,10 @@ void main() {
 #elif defined(TARINI)
     // Fix 2 (Tarini 2012): a second u whose seam lies on the opposite side; per pixel, use
     // whichever varies less across the pixel quad. With REPEAT both read the same texels.
+    // Away from both seams the two fwidths are equal up to rounding; the 0.001 margin makes
+    // that case pick u2 in every pixel of a quad, so the quad's derivatives stay consistent.
     float u2 = fract(u + 0.5) - 0.5;
-    vec4 c = texture(tex, vec2(fwidth(u) <= fwidth(u2) ? u : u2, v));
+    vec4 c = texture(tex, vec2(fwidth(u) < fwidth(u2) - 0.001 ? u : u2, v));
 #endif
     // Lambert's diffuse term plus 0.25 ambient, so the far side stays readable; unlit (w = 0)
     // for tests that read the texel back.

@@ -1,0 +1,422 @@
+//! # Lesson 02: projected texture coordinates, the seam and the poles
+//!
+//! **Slides:** Part 1, topic 4, "Projected texture coordinates" [Проецирование текстурных
+//! координат].
+//!
+//! Instead of storing a (u, v) per vertex, we can project the object onto a simple surface
+//! and use that surface's coordinates: a plane (x, y), a cylinder (φ, z) or a sphere (φ, θ).
+//! This lesson does it twice:
+//! - **on the CPU** (`parvo::uv_projection`), once per vertex of an icosphere, a mesh with no
+//!   UVs of its own. A cylinder or sphere wraps around, so some triangles straddle the
+//!   **seam** where u jumps from 1 back to 0; interpolating 0.98 → 0.02 squeezes the whole
+//!   texture into that triangle. The fix is to duplicate the straddling vertices with u + 1.
+//!   At the **poles** every u meets in one point: a triangle around the pole cannot be given
+//!   sensible UVs (a UV sphere puts one vertex per segment at the pole for this reason).
+//! - **per pixel**, in the fragment shader, from the interpolated position. Now there is no
+//!   triangle to fix, but a new problem: the GPU picks the mip level from the change of (u, v)
+//!   across a 2×2 pixel quad, and across the seam u changes by almost 1, so those pixels
+//!   read the smallest mip and a one-pixel **line** of average colour appears. Two fixes:
+//!   `textureGrad` with the derivative of the (continuous) direction instead of u, and
+//!   Tarini's trick: keep a second u with its seam on the opposite side and use, per pixel,
+//!   the one that changes less.
+//!
+//! ## Output
+//! - `out/02_projected_uvs.png`: planar, cylindrical and spherical CPU projections on an
+//!   icosphere (seam vertices duplicated), seen from above so the north pole shows.
+//! - `out/02_projected_uvs_seam.png`: the per-pixel spherical projection looking at the seam:
+//!   naive, `textureGrad`, Tarini; below, the same with each mip level in its own colour.
+//!
+//! ## Try this
+//! - `--no-seam-split` and find the smeared column of triangles in the two wrapped panels.
+//! - Look at the level colours near the pole in the second row: the LOD rises there for a
+//!   real reason (texels crowd together), unlike at the seam.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use glam::{Vec2, Vec3};
+use parvo::camera::Camera;
+use parvo::commands::draw_indexed;
+use parvo::icosphere::Icosphere;
+use parvo::lesson::{self, grid, save_png, CommonArgs};
+use parvo::uv_projection::{project_all, split_seam, Projection};
+use parvo::{shaders, texture, vk, Binding, Buffer, DescriptorSet, Device, FilterMode, GraphicsDesc, GraphicsPipeline};
+use parvo::{Image, ImageDesc, MipChain, OffscreenTarget, Result, Sampler, SamplerDesc};
+
+/// Lesson 02: projected texture coordinates on the CPU and per pixel.
+#[derive(Parser, Debug)]
+#[command(about = "Lesson 02: planar, cylindrical and spherical texture coordinates; seams and poles")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Skip the CPU seam fix (duplicated vertices) to see what it repairs.
+    #[arg(long)]
+    no_seam_split: bool,
+    /// Size of each panel in pixels.
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(32..=4096))]
+    size: u32,
+}
+
+/// The per-pixel variants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PerPixel {
+    /// `texture()` with u from atan2: the seam line.
+    Naive,
+    /// `textureGrad()` with derivatives of the direction.
+    Grad,
+    /// Tarini's two-u trick.
+    Tarini,
+}
+
+impl PerPixel {
+    /// All variants.
+    pub const ALL: [PerPixel; 3] = [PerPixel::Naive, PerPixel::Grad, PerPixel::Tarini];
+    fn shader(self) -> &'static [u32] {
+        match self {
+            PerPixel::Naive => shaders::SPHERE_PROJECTED_FRAG_NAIVE,
+            PerPixel::Grad => shaders::SPHERE_PROJECTED_FRAG_GRAD,
+            PerPixel::Tarini => shaders::SPHERE_PROJECTED_FRAG_TARINI,
+        }
+    }
+}
+
+/// A 256×256 "UV grid": 8×8 cells, hue from u, brightness alternating, thin light lines.
+pub fn grid_texture() -> image::RgbaImage {
+    image::RgbaImage::from_fn(256, 256, |x, y| {
+        // Light lines through the cell centres (not on the cell borders, so that u = 0, the
+        // seam, is an ordinary colour boundary and the seam artefact is not mistaken for a line).
+        if x % 32 == 16 || y % 32 == 16 {
+            return image::Rgba([235, 235, 235, 255]);
+        }
+        let hue = (x / 32) as f32 / 8.0;
+        let dark = ((x / 32) + (y / 32)) % 2 == 0;
+        let k = if dark { 0.55 } else { 1.0 };
+        let c = |phase: f32| {
+            let v = 0.5 + 0.5 * (std::f32::consts::TAU * (hue + phase)).cos();
+            (255.0 * k * (0.25 + 0.75 * v)) as u8
+        };
+        image::Rgba([c(0.0), c(1.0 / 3.0), c(2.0 / 3.0), 255])
+    })
+}
+
+/// Colours of mip levels 0..=8 for the level-coded texture. The red channel is 28·level, so a
+/// test can read the level back from a pixel; green and blue make neighbours distinct.
+pub const LEVEL_COLOURS: [[u8; 3]; 9] = [
+    [0, 90, 200],
+    [28, 170, 230],
+    [56, 200, 120],
+    [84, 230, 40],
+    [112, 170, 20],
+    [140, 110, 10],
+    [168, 60, 60],
+    [196, 20, 140],
+    [224, 224, 224],
+];
+
+/// Reads the mip level back from a pixel of the level-coded image.
+pub fn level_of(pixel: image::Rgba<u8>) -> u32 {
+    ((f32::from(pixel[0]) / 28.0).round() as u32).min(8)
+}
+
+/// The lesson's GPU resources.
+pub struct ProjectionScene {
+    // Drop order: target and pipelines, then sets, then samplers and images.
+    target: OffscreenTarget,
+    mesh_pipeline: GraphicsPipeline,
+    per_pixel: Vec<GraphicsPipeline>,
+    grid_set: DescriptorSet,
+    level_set: DescriptorSet,
+    _samplers: [Sampler; 2],
+    _images: [Image; 2],
+    device: Arc<Device>,
+}
+
+/// Push constants of the lesson's shaders.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Push {
+    clip_from_object: [[f32; 4]; 4],
+    light: [f32; 4],
+}
+
+/// The light direction (world = object space: the spheres are not rotated): upper left, front.
+const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
+
+impl ProjectionScene {
+    /// Uploads the textures (with full mip chains), builds the pipelines and a target.
+    pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
+        let unorm = vk::Format::R8G8B8A8_UNORM;
+        let grid = grid_texture();
+        let chain = MipChain::build(grid.as_raw(), [256, 256, 1], FilterMode::Unorm)?;
+        let levels = chain.to_bytes();
+        let desc = |name: &str| ImageDesc {
+            mip_levels: 9,
+            ..ImageDesc::new_2d(name, 256, 256, unorm, vk::ImageUsageFlags::SAMPLED)
+        };
+        let grid_image =
+            texture::upload(device, desc("uv grid"), &levels.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
+        let coded: Vec<Vec<u8>> = (0..9u32)
+            .map(|l| {
+                let side = (256 >> l) as usize;
+                let [r, g, b] = LEVEL_COLOURS[l as usize];
+                [r, g, b, 255].repeat(side * side)
+            })
+            .collect();
+        let level_image =
+            texture::upload(device, desc("level-coded"), &coded.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
+        // Trilinear with REPEAT: u = 1.02 (a duplicated seam vertex) reads u = 0.02.
+        let trilinear = Sampler::new(
+            device,
+            "trilinear repeat",
+            SamplerDesc::LINEAR_MIPMAP_LINEAR.with_address(vk::SamplerAddressMode::REPEAT),
+        )?;
+        // The level-coded texture must show one level per pixel: nearest level, nearest texel.
+        let nearest = Sampler::new(
+            device,
+            "nearest level",
+            SamplerDesc::NEAREST_MIPMAP_NEAREST.with_address(vk::SamplerAddressMode::REPEAT),
+        )?;
+        let frag = vk::ShaderStageFlags::FRAGMENT;
+        let grid_set = DescriptorSet::new(
+            device,
+            "grid",
+            &[Binding::Texture { view: grid_image.view, sampler: trilinear.raw, stages: frag }],
+        )?;
+        let level_set = DescriptorSet::new(
+            device,
+            "levels",
+            &[Binding::Texture { view: level_image.view, sampler: nearest.raw, stages: frag }],
+        )?;
+
+        let pos_uv_bindings =
+            [vk::VertexInputBindingDescription { binding: 0, stride: 20, input_rate: vk::VertexInputRate::VERTEX }];
+        let pos_uv = [
+            vk::VertexInputAttributeDescription {
+                location: 0,
+                binding: 0,
+                format: vk::Format::R32G32B32_SFLOAT,
+                offset: 0,
+            },
+            vk::VertexInputAttributeDescription {
+                location: 1,
+                binding: 0,
+                format: vk::Format::R32G32_SFLOAT,
+                offset: 12,
+            },
+        ];
+        let base = |name, vs, fs| GraphicsDesc {
+            set_layouts: std::slice::from_ref(&grid_set.layout),
+            push_constant_bytes: std::mem::size_of::<Push>() as u32,
+            depth_format: Some(vk::Format::D32_SFLOAT),
+            cull_mode: vk::CullModeFlags::BACK,
+            ..GraphicsDesc::new(name, vs, fs, unorm)
+        };
+        let mesh_pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &pos_uv_bindings,
+                vertex_attributes: &pos_uv,
+                ..base("mesh with CPU uvs", shaders::MESH_UV_VERT, shaders::MESH_UV_FRAG)
+            },
+        )?;
+        // The per-pixel path reads only the position: no uv attribute at all.
+        let pos_bindings =
+            [vk::VertexInputBindingDescription { binding: 0, stride: 12, input_rate: vk::VertexInputRate::VERTEX }];
+        let pos = [pos_uv[0]];
+        let per_pixel = PerPixel::ALL
+            .iter()
+            .map(|v| {
+                GraphicsPipeline::new(
+                    device,
+                    &GraphicsDesc {
+                        vertex_bindings: &pos_bindings,
+                        vertex_attributes: &pos,
+                        ..base("per-pixel spherical uv", shaders::SPHERE_PROJECTED_VERT, v.shader())
+                    },
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let target = OffscreenTarget::new(device, "lesson 02 target", size, size, unorm, true)?;
+        Ok(ProjectionScene {
+            target,
+            mesh_pipeline,
+            per_pixel,
+            grid_set,
+            level_set,
+            _samplers: [trilinear, nearest],
+            _images: [grid_image, level_image],
+            device: device.clone(),
+        })
+    }
+
+    fn push(camera: &Camera, lit: bool) -> Push {
+        let l = Vec3::from(LIGHT).normalize();
+        Push {
+            clip_from_object: camera.view_proj().to_cols_array_2d(),
+            light: [l.x, l.y, l.z, if lit { 1.0 } else { 0.0 }],
+        }
+    }
+
+    fn camera(&self, eye: Vec3) -> Camera {
+        let (w, h) = self.target.size();
+        Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y: 0.75, aspect: w as f32 / h as f32, near: 0.1, far: 10.0 }
+    }
+
+    /// The camera of the per-pixel views: behind the sphere (−z), where the seam is. The
+    /// small x offset keeps the seam off a 2×2-quad boundary: the GPU takes derivatives per
+    /// quad, so a seam that falls exactly between quads would hide the problem.
+    pub fn seam_camera(&self) -> Camera {
+        self.camera(Vec3::new(0.021, 1.0, -2.8))
+    }
+
+    /// An icosphere whose UVs come from `projection` on the CPU; seam vertices duplicated
+    /// unless `split` is false. Seen from the front and above (the north pole shows).
+    pub fn draw_cpu(&self, projection: Projection, split: bool) -> Result<image::RgbaImage> {
+        let sphere = Icosphere::new(4);
+        let mut positions = sphere.positions.clone();
+        let mut indices = sphere.indices.clone();
+        let mut uvs: Vec<Vec2> = project_all(&positions, projection);
+        // A plane does not wrap around, so it has no seam to split.
+        if split && !matches!(projection, Projection::Planar { .. }) {
+            split_seam(&mut positions, &mut uvs, &mut indices);
+        }
+        let vertices: Vec<f32> = positions.iter().zip(&uvs).flat_map(|(p, t)| [p.x, p.y, p.z, t.x, t.y]).collect();
+        let vb = Buffer::with_data(&self.device, "icosphere vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &vertices)?;
+        let ib = Buffer::with_data(&self.device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
+        let push = Self::push(&self.camera(Vec3::new(0.0, 1.6, 2.6)), true);
+        self.target.render("cpu projection", [0.1, 0.1, 0.12, 1.0], |cmd| {
+            self.mesh_pipeline.bind(cmd, Some(self.grid_set.set));
+            self.mesh_pipeline.push(cmd, &push);
+            draw_indexed(&self.device, cmd, &vb, &ib, indices.len() as u32);
+            Ok(())
+        })?;
+        self.target.read_rgba8()
+    }
+
+    /// The per-pixel spherical projection seen from behind (−z), where the seam is; with
+    /// `level_coded` the texture shows which mip level each pixel read, unlit. Returns the
+    /// image and the GPU milliseconds of the pass.
+    pub fn draw_per_pixel(&self, variant: PerPixel, level_coded: bool) -> Result<(image::RgbaImage, f64)> {
+        let sphere = Icosphere::new(4);
+        let positions: Vec<f32> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
+        let vb =
+            Buffer::with_data(&self.device, "icosphere positions", vk::BufferUsageFlags::VERTEX_BUFFER, &positions)?;
+        let ib =
+            Buffer::with_data(&self.device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &sphere.indices)?;
+        let push = Self::push(&self.seam_camera(), !level_coded);
+        let pipeline = &self.per_pixel[PerPixel::ALL.iter().position(|&v| v == variant).unwrap_or(0)];
+        let set = if level_coded { &self.level_set } else { &self.grid_set };
+        // Background alpha 0 marks "not the sphere" for the LOD counts.
+        let ms = self.target.render("per-pixel projection", [0.1, 0.1, 0.12, 0.0], |cmd| {
+            pipeline.bind(cmd, Some(set.set));
+            pipeline.push(cmd, &push);
+            draw_indexed(&self.device, cmd, &vb, &ib, sphere.indices.len() as u32);
+            Ok(())
+        })?;
+        Ok((self.target.read_rgba8()?, ms))
+    }
+}
+
+/// Which pixels of a `width`×`height` per-pixel view lie on the seam: a CPU ray cast finds
+/// the sphere point under each pixel centre, and a pixel is on the seam if u wraps (jumps by
+/// more than half) between it and a neighbour up to two pixels away.
+pub fn seam_mask(camera: &Camera, width: u32, height: u32) -> Vec<bool> {
+    let u_at = |x: i64, y: i64| -> Option<f64> {
+        let (o, d) = camera.pixel_ray(x as f64 + 0.5, y as f64 + 0.5, width, height);
+        parvo::sphere::ray_unit_sphere(o, d).map(|p| parvo::sphere::dir_to_uv(p).0)
+    };
+    let us: Vec<Option<f64>> = (0..i64::from(height))
+        .flat_map(|y| (0..i64::from(width)).map(move |x| (x, y)))
+        .map(|(x, y)| u_at(x, y))
+        .collect();
+    let at = |x: i64, y: i64| {
+        { (0..i64::from(width)).contains(&x) && (0..i64::from(height)).contains(&y) }
+            .then(|| us[(y * i64::from(width) + x) as usize])
+            .flatten()
+    };
+    (0..i64::from(height))
+        .flat_map(|y| (0..i64::from(width)).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let Some(u) = at(x, y) else { return false };
+            (-2..=2).any(|dy| (-2..=2).any(|dx| at(x + dx, y + dy).is_some_and(|n| (n - u).abs() > 0.5)))
+        })
+        .collect()
+}
+
+/// Counts seam pixels of a level-coded image that read a mip level more than one above the
+/// median of their neighbours: the seam line's signature. The neighbours are the 16 pixels
+/// two steps away (the ring around the 3×3 block): the line is up to two pixels wide (both
+/// pixels of a 2×2 quad get the quad's derivative), so nearer neighbours can be on it too.
+pub fn wrong_lod_pixels(img: &image::RgbaImage, seam: &[bool]) -> usize {
+    let (w, h) = img.dimensions();
+    let on_sphere = |x: u32, y: u32| img.get_pixel(x, y)[3] == 255;
+    let mut count = 0;
+    let ring: Vec<(i32, i32)> = (-2..=2)
+        .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))
+        .filter(|&(dx, dy)| dx * dx == 4 || dy * dy == 4)
+        .collect();
+    for y in 2..h - 2 {
+        for x in 2..w - 2 {
+            if !seam[(y * w + x) as usize] || !on_sphere(x, y) {
+                continue;
+            }
+            let mut n: Vec<u32> = Vec::with_capacity(16);
+            for &(dx, dy) in &ring {
+                let (nx, ny) = ((x as i32 + dx) as u32, (y as i32 + dy) as u32);
+                if on_sphere(nx, ny) {
+                    n.push(level_of(*img.get_pixel(nx, ny)));
+                }
+            }
+            n.sort_unstable();
+            if n.len() >= 8 && level_of(*img.get_pixel(x, y)) > n[n.len() / 2] + 1 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// The three CPU projections side by side.
+pub fn projections_picture(scene: &ProjectionScene, split: bool) -> Result<image::RgbaImage> {
+    let panels = [
+        scene.draw_cpu(Projection::Planar { min: Vec2::splat(-1.0), max: Vec2::splat(1.0) }, split)?,
+        scene.draw_cpu(Projection::Cylindrical { y_min: -1.0, y_max: 1.0 }, split)?,
+        scene.draw_cpu(Projection::Spherical, split)?,
+    ];
+    Ok(grid(&panels.iter().collect::<Vec<_>>(), 3))
+}
+
+/// The seam picture: textured and level-coded, for the three per-pixel variants.
+pub fn seam_picture(scene: &ProjectionScene) -> Result<image::RgbaImage> {
+    let mut panels = Vec::new();
+    for coded in [false, true] {
+        for v in PerPixel::ALL {
+            panels.push(scene.draw_per_pixel(v, coded)?.0);
+        }
+    }
+    let mut picture = grid(&panels.iter().collect::<Vec<_>>(), 3);
+    // The background was cleared with alpha 0 (to tell it from the sphere); show it opaque.
+    picture.pixels_mut().for_each(|p| p[3] = 255);
+    Ok(picture)
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let scene = ProjectionScene::new(&device, args.size)?;
+    save_png(&args.common.out.join("02_projected_uvs.png"), &projections_picture(&scene, !args.no_seam_split)?)?;
+    save_png(&args.common.out.join("02_projected_uvs_seam.png"), &seam_picture(&scene)?)?;
+    let (w, h) = (args.size, args.size);
+    let seam = seam_mask(&scene.seam_camera(), w, h);
+    for v in PerPixel::ALL {
+        let (img, ms) = scene.draw_per_pixel(v, true)?;
+        let wrong = wrong_lod_pixels(&img, &seam);
+        println!("{v:?}: {wrong} seam pixels read a mip level more than one above their neighbours ({ms:.3} GPU ms)");
+    }
+    lesson::finish(&device)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    lesson::main(|| run(args))
+}
