@@ -30,6 +30,7 @@ pub mod normal_map;
 pub mod offscreen;
 pub mod pipeline;
 pub mod plane_scene;
+pub mod plot;
 pub mod reference_sampler;
 pub mod sampler;
 pub mod shaders;

@@ -348,6 +348,7 @@ pub fn seam_mask(camera: &Camera, width: u32, height: u32) -> Vec<bool> {
 /// median of their neighbours: the seam line's signature. The neighbours are the 16 pixels
 /// two steps away (the ring around the 3×3 block): the line is up to two pixels wide (both
 /// pixels of a 2×2 quad get the quad's derivative), so nearer neighbours can be on it too.
+/// Pixels within two pixels of the silhouette are not counted.
 pub fn wrong_lod_pixels(img: &image::RgbaImage, seam: &[bool]) -> usize {
     let (w, h) = img.dimensions();
     let on_sphere = |x: u32, y: u32| img.get_pixel(x, y)[3] == 255;
@@ -369,7 +370,9 @@ pub fn wrong_lod_pixels(img: &image::RgbaImage, seam: &[bool]) -> usize {
                 }
             }
             n.sort_unstable();
-            if n.len() >= 8 && level_of(*img.get_pixel(x, y)) > n[n.len() / 2] + 1 {
+            // Only pixels whose whole ring is on the sphere: at the silhouette the level rises
+            // steeply for a real reason (the surface turns away), and a partial ring is biased.
+            if n.len() == ring.len() && level_of(*img.get_pixel(x, y)) > n[n.len() / 2] + 1 {
                 count += 1;
             }
         }

@@ -22,13 +22,15 @@
 //! - `out/03_tiling_precision.png`: columns k = 0, 10, 14, 16 of the offset 2^k + 0.37.
 //!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
 //!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
-//! - `out/report/uv_precision.csv` (with `--report`): the error of both paths for every k.
+//!
+//! `make report` (the `report_texcoords` program) measures both paths for every k from 0 to
+//! 16 and writes `out/report/uv_precision.csv` and a plot.
 //!
 //! ## Try this
 //! - `--repeats 16` and look for the seams in the right half of the wallpaper.
-//! - `--report` and compare the naive error column with the prediction 2^(k−23) · 16 texels.
+//! - `make report` and compare the naive error column of `out/report/uv_precision.csv` with
+//!   the predicted bound beside it.
 
-use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -36,7 +38,7 @@ use clap::Parser;
 use glam::Mat3;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
 use parvo::textured_quad::{quad, QuadRenderer, QuadVertex};
-use parvo::{texture, vk, Device, Error, Result, Sampler, SamplerDesc};
+use parvo::{texture, vk, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 03: tiling, address modes, and float precision far from the origin.
 #[derive(Parser, Debug)]
@@ -47,9 +49,6 @@ struct Args {
     /// How many times the wallpaper tiles repeat in each direction.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=256))]
     repeats: u32,
-    /// Also write out/report/uv_precision.csv (offsets 2^0 to 2^16).
-    #[arg(long)]
-    report: bool,
 }
 
 /// A 64×64 brick tile. Its pattern (32×16 bricks, every other row shifted by half a brick)
@@ -258,26 +257,6 @@ fn run(args: Args) -> Result<()> {
     let panels: Vec<&image::RgbaImage> = images.iter().chain(&naive_err).chain(&fixed_err).collect();
     save_png(&out.join("03_tiling_precision.png"), &grid(&panels, shown.len()))?;
 
-    if args.report {
-        let rows = precision_table(&scene, &(0..=16).collect::<Vec<_>>())?;
-        let mut csv = String::from("offset,naive_error,fixed_error,predicted_bound\n");
-        for r in &rows {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{:.2}",
-                f64::from(1u32 << r.k) + FRACTION,
-                r.naive,
-                r.fixed,
-                predicted_bound(r.k, 8)
-            );
-        }
-        let path = out.join("report/uv_precision.csv");
-        std::fs::create_dir_all(out.join("report"))
-            .and_then(|_| std::fs::write(&path, &csv))
-            .map_err(|source| Error::Io { action: "cannot write", path: path.clone(), source })?;
-        print!("{csv}");
-        println!("wrote {}", path.display());
-    }
     lesson::finish(&device)
 }
 

@@ -14,8 +14,9 @@
 //! pair of neighbouring texels can be read with one *bilinear* fetch at the right position in
 //! between, so 4 bilinear fetches give the same result (Sigg and Hadwiger, GPU Gems 2,
 //! ch. 20). "The same" up to the hardware: it rounds the fetch position to
-//! `subTexelPrecisionBits` (8 on lavapipe), which costs about one 8-bit level. This lesson
-//! measures that against the exact 16-tap version and against the continuous kernel in f64.
+//! `subTexelPrecisionBits` (8 on lavapipe) and may round each filtered value to the texture's
+//! 8 bits (lavapipe does), which together cost about one 8-bit level (at most 1.5). This
+//! lesson measures that against the exact 16-tap version and the continuous kernel in f64.
 //!
 //! **Erratum:** the slide says bicubic filtering "uses 8 neighbours". 2D bicubic filtering
 //! reads a 4×4 neighbourhood: 16 texels (4 bilinear fetches for the B-spline).
@@ -111,6 +112,7 @@ pub fn test_card() -> image::RgbaImage {
 /// Renders magnified views of one texture into a float target.
 pub struct Magnifier {
     target: OffscreenTarget,
+    pipelines: Vec<GraphicsPipeline>,
     nearest: DescriptorSet,
     linear: DescriptorSet,
     _samplers: [Sampler; 2],
@@ -134,25 +136,36 @@ impl Magnifier {
         // A float target: the accuracy comparison must not be hidden by 8-bit rounding.
         let target =
             OffscreenTarget::new(device, "bicubic target", width, height, vk::Format::R32G32B32A32_SFLOAT, false)?;
-        Ok(Magnifier { target, nearest, linear, _samplers: [nearest_s, linear_s], texture, device: device.clone() })
+        // One pipeline per method, made once (pipeline creation compiles the shader).
+        let pipelines = Method::ALL
+            .iter()
+            .map(|m| {
+                GraphicsPipeline::new(
+                    device,
+                    &GraphicsDesc {
+                        set_layouts: &[linear.layout],
+                        ..GraphicsDesc::new(m.name(), shaders::FULLSCREEN_VERT, m.shader(), target.color.desc.format)
+                    },
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Magnifier {
+            target,
+            pipelines,
+            nearest,
+            linear,
+            _samplers: [nearest_s, linear_s],
+            texture,
+            device: device.clone(),
+        })
     }
 
     /// Draws the whole texture over the whole target with `method`, `repeats` times in one
     /// pass (to time it), and returns RGBA floats and the GPU milliseconds of the pass.
     pub fn render(&self, method: Method, repeats: u32) -> Result<(Vec<f32>, f64)> {
         let set = if method == Method::Nearest { &self.nearest } else { &self.linear };
-        let pipeline = GraphicsPipeline::new(
-            &self.device,
-            &GraphicsDesc {
-                set_layouts: &[set.layout],
-                ..GraphicsDesc::new(
-                    method.name(),
-                    shaders::FULLSCREEN_VERT,
-                    method.shader(),
-                    self.target.color.desc.format,
-                )
-            },
-        )?;
+        // Both sets have the same layout (one texture), so every pipeline accepts either.
+        let pipeline = &self.pipelines[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)];
         let ms = self.target.render(method.name(), [0.0; 4], |cmd| {
             pipeline.bind(cmd, Some(set.set));
             for _ in 0..repeats.max(1) {

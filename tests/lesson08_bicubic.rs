@@ -10,26 +10,32 @@ use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
 use lesson08::{bspline_reference, error_lsb, Magnifier, Method};
 
 /// The 4-fetch B-spline matches the exact 16-tap version within the bound the hardware's
-/// sub-texel precision sets, and the 16-tap version matches the continuous kernel.
+/// filtering precision sets, and the 16-tap version matches the continuous kernel.
 ///
-/// Bound: the sampler rounds each fetch position to 1/2^b of a texel (b =
-/// subTexelPrecisionBits), an error of at most 2^−(b+1) per axis. A bilinear result changes
-/// by at most (position error) × (largest neighbour difference, ≤ 1) per axis, so by
-/// 2·2^−(b+1) = 2^−b; the four fetches are blended with weights summing to 1, so the whole
-/// filter is off by at most 2^−b of full scale: 255/256 ≈ 0.996 LSB of an 8-bit texture at
-/// b = 8. The 16-tap filter only suffers float32 rounding (< 0.01 LSB).
+/// Bound, two parts:
+/// - Position: the sampler rounds each fetch position to 1/2^b of a texel (b =
+///   subTexelPrecisionBits), an error of at most 2^−(b+1) per axis. A bilinear result changes
+///   by at most (position error) × (largest neighbour difference, ≤ 1) per axis, so by
+///   2·2^−(b+1) = 2^−b of full scale: 255/256 ≈ 0.996 LSB of an 8-bit texture at b = 8.
+/// - Result: a filtered UNORM8 value may be returned rounded to 8 bits (lavapipe does: every
+///   bilinear result is a multiple of 1/255, see `bilinear_results_are_rounded_to_8_bits`),
+///   up to 0.5 LSB per fetch.
+///
+/// The four fetches are blended with weights that sum to 1, so the filter is off by at most
+/// 255·2^−b + 0.5 ≈ 1.5 LSB at b = 8. (At 16× zoom lavapipe measures 0.98 LSB, at 64× 1.02:
+/// more pixels, closer to the worst case.) The 16-tap filter only suffers float32 rounding.
 #[test]
 fn four_fetches_match_sixteen_taps_within_the_precision_bound() {
     let device = lavapipe();
     let card = lesson08::test_card();
-    let size = (card.width() * 16, card.height() * 16);
+    let size = (card.width() * 64, card.height() * 64);
     let m = Magnifier::new(&device, &card, size).unwrap();
     let exact = m.render(Method::BSpline16, 1).unwrap().0;
     let four = m.render(Method::BSpline4, 1).unwrap().0;
     let truth = bspline_reference(&card, size);
 
     let bits = device.limits().sub_texel_precision_bits;
-    let bound = 255.0 * 2f64.powi(-(bits as i32));
+    let bound = 255.0 * 2f64.powi(-(bits as i32)) + 0.5;
     let (max4, mean4) = error_lsb(&four, |i| f64::from(exact[i]));
     eprintln!("4-fetch vs 16-tap: max {max4:.3} LSB, mean {mean4:.4} LSB (bound {bound:.3} at {bits} bits)");
     assert!(max4 <= bound + 0.01, "4-fetch B-spline off by {max4:.3} LSB, bound {bound:.3}");
@@ -40,6 +46,20 @@ fn four_fetches_match_sixteen_taps_within_the_precision_bound() {
     let bilinear = m.render(Method::Bilinear, 1).unwrap().0;
     let (max_bl, _) = error_lsb(&bilinear, |i| truth[i]);
     assert!(max_bl > 10.0, "bilinear is only {max_bl} LSB from the B-spline?");
+    assert_clean(&device);
+}
+
+/// The second part of the bound above, checked: lavapipe rounds bilinear results of an
+/// 8-bit texture to 8 bits. (On a device that returns more bits this test fails and the bound
+/// above still holds: it only assumes rounding *may* happen.)
+#[test]
+fn bilinear_results_are_rounded_to_8_bits() {
+    let device = lavapipe();
+    let card = lesson08::test_card();
+    let m = Magnifier::new(&device, &card, (256, 256)).unwrap();
+    let data = m.render(Method::Bilinear, 1).unwrap().0;
+    let off_grid = data.iter().filter(|&&v| ((v * 255.0) - (v * 255.0).round()).abs() > 1e-3).count();
+    assert_eq!(off_grid, 0, "{off_grid} bilinear results are not multiples of 1/255");
     assert_clean(&device);
 }
 
