@@ -20,3 +20,23 @@ pub fn draw_indexed(device: &Device, cmd: vk::CommandBuffer, vertices: &Buffer, 
         device.raw.cmd_draw_indexed(cmd, index_count, 1, 0, 0, 0);
     }
 }
+
+/// A global memory barrier: everything `src` (stage, access) wrote becomes visible to `dst`.
+/// Tests use it with `dst = (HOST, HOST_READ)` before reading a storage buffer a compute
+/// shader wrote: a fence wait alone orders the work but does not make the writes visible to
+/// the host.
+pub fn memory_barrier(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    src: (vk::PipelineStageFlags2, vk::AccessFlags2),
+    dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
+) {
+    let barrier = [vk::MemoryBarrier2::default()
+        .src_stage_mask(src.0)
+        .src_access_mask(src.1)
+        .dst_stage_mask(dst.0)
+        .dst_access_mask(dst.1)];
+    let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
+    // SAFETY: `cmd` is recording; a barrier only orders work and changes no resource.
+    unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
+}
