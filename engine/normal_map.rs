@@ -245,6 +245,27 @@ fn east_west_stencil(lat: f64, d_lon: f64, width: u32, radius: f64) -> (i64, f64
     (k, 2.0 * radius * cos_lat * (k as f64 * d_lon).sin())
 }
 
+/// Samples an encoded normal map at (u, v) the way a `LINEAR` sampler with u `REPEAT` and
+/// v `CLAMP_TO_EDGE` does (texel centres at +0.5, four texels weighted bilinearly), decodes
+/// and renormalises, in f64. This is the CPU reference for what the shader's
+/// `normalize(texture(map, uv).rgb * 2.0 - 1.0)` returns (the GPU keeps only 8 fraction bits
+/// of the weights, a difference of at most 1/512 of one texel step).
+pub fn sample_bilinear(img: &image::RgbaImage, u: f64, v: f64) -> DVec3 {
+    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
+    let x = u * w as f64 - 0.5;
+    let y = v * h as f64 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let texel = |cx: i64, cy: i64| {
+        let p = img.get_pixel(cx.rem_euclid(w) as u32, cy.clamp(0, h - 1) as u32);
+        decode([p[0], p[1], p[2]]).as_dvec3()
+    };
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    let top = texel(x0, y0) * (1.0 - fx) + texel(x0 + 1, y0) * fx;
+    let bottom = texel(x0, y0 + 1) * (1.0 - fx) + texel(x0 + 1, y0 + 1) * fx;
+    (top * (1.0 - fy) + bottom * fy).normalize()
+}
+
 /// Encodes a unit normal as 8-bit RGB: ((x, y, z) + 1) / 2, rounded to the nearest level.
 pub fn encode(n: Vec3) -> [u8; 3] {
     let c = |x: f32| (((x.clamp(-1.0, 1.0) + 1.0) * 0.5 * 255.0).round()) as u8;

@@ -7,7 +7,9 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3, Vec4};
 use parvo::tangent_frames::{self as tf, TangentFrame};
-use parvo::{vk, Binding, Buffer, ComputePipeline, DescriptorSet, Device, DeviceConfig, Sampler, SamplerDesc, Validation};
+use parvo::{
+    vk, Binding, Buffer, ComputePipeline, DescriptorSet, Device, DeviceConfig, Sampler, SamplerDesc, Validation,
+};
 
 fn lavapipe() -> Arc<Device> {
     Device::new(&DeviceConfig { device: Some("llvmpipe".into()), validation: Some(Validation::Required), quiet: true })
@@ -100,7 +102,13 @@ fn cases() -> (Vec<Case>, Vec<&'static str>) {
     ];
     for (n, label) in hard {
         for t in edge {
-            let v = if n.y > 0.999 { 0.0 } else if n.y < -0.999 { 1.0 } else { 0.5 };
+            let v = if n.y > 0.999 {
+                0.0
+            } else if n.y < -0.999 {
+                1.0
+            } else {
+                0.5
+            };
             let uv = Vec2::new(rng.unit(), v);
             out.push(case(&mut rng, out.len() as u32, n, t, uv));
             labels.push(label);
@@ -165,7 +173,8 @@ fn compiled_glsl_matches_the_rust_reference() {
     )
     .unwrap();
     let pipeline =
-        ComputePipeline::new(&device, "frame test", parvo::shaders::TANGENT_FRAMES_TEST_COMP, &[set.layout], 4).unwrap();
+        ComputePipeline::new(&device, "frame test", parvo::shaders::TANGENT_FRAMES_TEST_COMP, &[set.layout], 4)
+            .unwrap();
     device
         .submit_once("frame test", |cmd| {
             pipeline.dispatch(cmd, set.set, &count, [count.div_ceil(64), 1, 1]);
@@ -214,7 +223,11 @@ fn compiled_glsl_matches_the_rust_reference() {
         let conditioning = n.cross(Vec3::ONE).length() as f64;
         for (k, want) in reference.iter().enumerate() {
             let got = results[6 * i + k].truncate();
-            let what = format!("case {i} ({}), {}", labels[i], ["slide", "stable_onb", "analytic", "mikktspace", "derivatives", "calcNormalFromNormalMap"][k]);
+            let what = format!(
+                "case {i} ({}), {}",
+                labels[i],
+                ["slide", "stable_onb", "analytic", "mikktspace", "derivatives", "calcNormalFromNormalMap"][k]
+            );
             let slide = k == 0 || k == 5;
             if slide && want.is_nan() {
                 assert!(got.is_nan(), "{what}: the reference is NaN, the GPU gave {got}");

@@ -1,0 +1,62 @@
+//! # A command: turn an equirectangular height map into a tangent-space normal map
+//!
+//! Slide part 2, "Normal mapping" [Normal mapping, Модуляция нормалей], the normal map itself.
+//! No GPU: `parvo::normal_map` does finite differences with the real spacing on the sphere
+//! (the poles handled explicitly), encodes (x, y, z) → ((x, y, z) + 1) / 2 (the slide's
+//! inverse formula has −1 instead of +1: an erratum) and this command writes the PNG, so you
+//! can look at it, and prints the mean blue channel.
+//!
+//! ```text
+//! cargo run --release --example make_normal_map -- --exaggeration 30
+//! ```
+//!
+//! **Try this.** `--exaggeration 0` gives the flat colour (128, 128, 255) everywhere; look at
+//! the mean blue fall as you raise `--exaggeration`: normal maps are blue because most of a
+//! surface is nearly flat, and they get less blue the more relief they hold.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
+
+/// Command-line options.
+#[derive(Parser, Debug)]
+#[command(about = "Turn an equirectangular height map into a tangent-space normal map PNG")]
+struct Options {
+    /// Grey height map, equirectangular (north at the top, longitude −180° on the left).
+    #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth/earth-topology.png"))]
+    input: PathBuf,
+    /// Where to write the normal map.
+    #[arg(long, default_value = "out/earth_normal_map.png")]
+    output: PathBuf,
+    /// Metres per grey level (default: the Earth map, 248 = Everest's 8848 m).
+    #[arg(long, default_value_t = normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)]
+    metres_per_level: f64,
+    /// Radius of the sphere in metres (default: the Earth's).
+    #[arg(long, default_value_t = normal_map::EARTH_RADIUS_M)]
+    radius: f64,
+    /// Vertical exaggeration (1 = true slopes).
+    #[arg(long, default_value_t = normal_map::DEFAULT_EXAGGERATION)]
+    exaggeration: f64,
+}
+
+fn main() -> ExitCode {
+    parvo::lesson::main(|| {
+        let opts = Options::parse();
+        let grey = parvo::texture::load_luma8(&opts.input)?;
+        let heights = HeightMap::from_gray8(&grey, opts.metres_per_level)?;
+        let relief = Relief { radius: opts.radius, exaggeration: opts.exaggeration };
+        let map = NormalMap::from_height_map(&heights, &relief)?;
+        parvo::lesson::save_png(&opts.output, &map.to_rgba8())?;
+        let steepest = map.normals.iter().map(|n| n.z.clamp(-1.0, 1.0).acos().to_degrees()).fold(0.0f32, f32::max);
+        println!(
+            "{}x{} texels, exaggeration {}: mean blue {:.4} of 255 (1 = all flat), steepest tilt {steepest:.1}°",
+            map.width,
+            map.height,
+            opts.exaggeration,
+            map.mean_blue()
+        );
+        Ok(())
+    })
+}

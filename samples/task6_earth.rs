@@ -1,0 +1,562 @@
+//! # Task #6 [Задача #6]: draw the Earth using a normal map
+//!
+//! Slide part 2, "Normal mapping" [Normal mapping, Модуляция нормалей]. A normal map
+//! ("карта нормалей") stores, per texel, the direction the surface faces; the fragment shader
+//! reads it instead of the interpolated vertex normal, so a smooth sphere of a few thousand
+//! triangles shows mountains it does not have. The lesson follows the slide's three steps,
+//! each its own image in `out/`:
+//!
+//! * `task6_earth_a_lighting.png`: step 1. One directional light (the sun), diffuse only, on
+//!   a deliberately coarse sphere (`--lighting-segments`, 12 by default). Left: lighting per
+//!   vertex (Task #3's vertex shader; the colour is interpolated). Right: the same
+//!   lighting per pixel with the interpolated vertex normal. The left one shows the mesh
+//!   (a star-shaped, blotchy terminator); the right one is smooth. Per-pixel lighting is
+//!   also the only place a normal map can be read.
+//! * `task6_earth_b_normal_map.png`: step 3a. The normal from the normal map, in the tangent
+//!   frame `--frame` (the sphere's exact east/north frame by default), grey, no colour: the
+//!   relief alone. The Himalaya and the Tibetan plateau stand out in the upper half.
+//! * `task6_earth_c_earth.png`: step 3b. The Blue Marble colour texture on top, with a
+//!   specular highlight on the oceans only (the water mask).
+//!
+//! It also writes the normal map it generated from the height map,
+//! `task6_earth_normal_map.png`, and prints its mean blue.
+//!
+//! **Errata.** The slide's encoding formula (R, G, B) = ((x, y, z) − 1) / 2 is wrong; it is
+//! ((x, y, z) + 1) / 2 (see `parvo::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
+//! NaN where n ∥ ±(1,1,1)/√3 and rotates the relief by an arbitrary angle elsewhere;
+//! `--frame slide` shows it (the shader then calls the slide's `calcNormalFromNormalMap`,
+//! compiled as written). `docs/normal_mapping.md` has the measurements.
+//!
+//! **Try this.**
+//! * `--frame slide`: the mountains are lit from the wrong side, differently in each place;
+//!   look at the Zagros and Caucasus near (35° N, 45° E), where the slide's frame is NaN.
+//! * `--sun-lon 150 --sun-lat 20`: light from the east; the relief flips its shading.
+//! * `--exaggeration 1`: true-scale slopes. At this resolution the Earth is very smooth.
+//! * `--lighting-segments 48`: the per-vertex sphere catches up with the per-pixel one.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use glam::{DMat3, DVec3, Mat4, Vec3};
+use parvo::camera::Camera;
+use parvo::lesson::{self, CommonArgs};
+use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
+use parvo::sphere::{self, SphereMesh, VertexLayout};
+use parvo::tangent_frames::TangentFrame;
+use parvo::{
+    shaders, vk, Binding, Buffer, DescriptorSet, Device, Error, GraphicsDesc, GraphicsPipeline, Image, OffscreenTarget,
+    Result, Sampler, SamplerDesc,
+};
+
+/// The Earth textures, next to their provenance (`assets/earth/PROVENANCE.md`).
+pub const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth");
+
+fn parse_frame(s: &str) -> std::result::Result<TangentFrame, String> {
+    TangentFrame::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = TangentFrame::ALL.iter().map(|f| f.name()).collect();
+        format!("unknown tangent frame {s:?}; one of: {}", names.join(", "))
+    })
+}
+
+/// Command-line options (every one has a default: `make run` passes none).
+#[derive(Parser, Clone, Debug)]
+#[command(about = "Task #6: the Earth with a normal map, in the slide's three steps")]
+pub struct Options {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub common: CommonArgs,
+    /// Image width in pixels (stage a is two images side by side).
+    #[arg(long, default_value_t = 800)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 800)]
+    pub height: u32,
+    /// Latitude in degrees of the point of the Earth at the image centre.
+    #[arg(long, default_value_t = 18.0, allow_hyphen_values = true)]
+    pub view_lat: f64,
+    /// Longitude in degrees (east positive) of the point at the image centre.
+    #[arg(long, default_value_t = 80.0, allow_hyphen_values = true)]
+    pub view_lon: f64,
+    /// Distance of the eye from the Earth's centre, in Earth radii.
+    #[arg(long, default_value_t = 2.4)]
+    pub distance: f64,
+    /// Vertical field of view in degrees.
+    #[arg(long, default_value_t = 50.0)]
+    pub fov: f64,
+    /// Latitude in degrees of the sub-solar point (where the sun is overhead).
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    pub sun_lat: f64,
+    /// Longitude in degrees of the sub-solar point. 80° west of the view: a low sun from the
+    /// west over Tibet, so slopes facing it light up and the others fall into shade.
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+    pub sun_lon: f64,
+    /// Vertical exaggeration of the relief (1 = true slopes).
+    #[arg(long, default_value_t = normal_map::DEFAULT_EXAGGERATION)]
+    pub exaggeration: f64,
+    /// Tangent frame: analytic, mikktspace, derivatives, stable_onb or slide.
+    #[arg(long, default_value = "analytic", value_parser = parse_frame)]
+    pub frame: TangentFrame,
+    /// Segments of the coarse sphere of stage a.
+    #[arg(long, default_value_t = 12)]
+    pub lighting_segments: u32,
+    /// Segments of the Earth sphere; default: the fewest that keep its silhouette within
+    /// half a pixel of a true sphere at this size.
+    #[arg(long)]
+    pub segments: Option<u32>,
+    /// Strength of the sun's highlight on the oceans (0 = none).
+    #[arg(long, default_value_t = 0.35)]
+    pub specular: f32,
+}
+
+impl Options {
+    /// The options with every default, for tests and the report.
+    pub fn defaults() -> Self {
+        Options::parse_from(["task6_earth"])
+    }
+
+    /// The Earth's orientation: turn longitude `view_lon` to face +z (the camera), then tilt
+    /// latitude `view_lat` down to the centre. Rotations about y add to the longitude.
+    pub fn model(&self) -> DMat3 {
+        DMat3::from_rotation_x(self.view_lat.to_radians()) * DMat3::from_rotation_y(-self.view_lon.to_radians())
+    }
+
+    /// The camera on the +z axis looking at the Earth's centre, north up.
+    pub fn camera(&self) -> Camera {
+        Camera {
+            eye: Vec3::new(0.0, 0.0, self.distance as f32),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y: self.fov.to_radians() as f32,
+            aspect: self.width as f32 / self.height as f32,
+            near: 0.1,
+            far: (self.distance + 2.0) as f32,
+        }
+    }
+
+    /// World-space direction towards the sun: the sub-solar point, turned with the Earth.
+    pub fn light(&self) -> DVec3 {
+        self.model() * sphere::lat_lon_to_dir(self.sun_lat.to_radians(), self.sun_lon.to_radians())
+    }
+
+    /// The Earth sphere's segment count (see `--segments`).
+    pub fn earth_segments(&self) -> Result<u32> {
+        match self.segments {
+            Some(n) => Ok(n),
+            None => sphere::segments_for_view(self.distance, self.fov.to_radians(), f64::from(self.height), 0.5),
+        }
+    }
+}
+
+/// The uniform block of `shaders-glsl/include/earth_globals.glsl` (std140).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Globals {
+    model: [f32; 16],
+    view_proj: [f32; 16],
+    normal_matrix: [f32; 16],
+    light_dir: [f32; 4],
+    camera_pos: [f32; 4],
+    /// Grey albedo, ambient, ocean specular strength, shininess.
+    material: [f32; 4],
+}
+
+impl Globals {
+    /// The block for `opts`, with grey `albedo` and `ambient` light.
+    pub fn new(opts: &Options, albedo: f32, ambient: f32) -> Self {
+        let model = Mat4::from_mat3(opts.model().as_mat3());
+        // The inverse transpose; for a pure rotation it equals the model matrix itself, but
+        // the general formula is the one to remember.
+        let normal_matrix = model.inverse().transpose();
+        let camera = opts.camera();
+        let l = opts.light().as_vec3();
+        Globals {
+            model: model.to_cols_array(),
+            view_proj: camera.view_proj().to_cols_array(),
+            normal_matrix: normal_matrix.to_cols_array(),
+            light_dir: [l.x, l.y, l.z, 0.0],
+            camera_pos: [camera.eye.x, camera.eye.y, camera.eye.z, 1.0],
+            // Shininess 60: a highlight a few degrees wide, like sunglint seen from orbit.
+            material: [albedo, ambient, opts.specular, 60.0],
+        }
+    }
+}
+
+/// The normal map (generated here from the height map) and the Earth textures on the GPU.
+pub struct EarthTextures {
+    /// The tangent-space normal map, as generated.
+    pub normal_map: NormalMap,
+    /// The same, encoded to 8 bits: exactly what the GPU samples.
+    pub normal_map_rgba: image::RgbaImage,
+    normal_map_image: Image,
+    colour: Image,
+    water: Image,
+    sampler: Sampler,
+}
+
+/// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
+/// the colour texture and the water mask.
+pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextures> {
+    let assets = Path::new(ASSETS);
+    let heights = parvo::texture::load_luma8(&assets.join("earth-topology.png"))?;
+    let heights = HeightMap::from_gray8(&heights, normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)?;
+    let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
+    let normal_map = NormalMap::from_height_map(&heights, &relief)?;
+    let normal_map_rgba = normal_map.to_rgba8();
+    // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read.
+    let normal_map_image =
+        parvo::texture::upload_rgba8(device, "earth normal map", &normal_map_rgba, vk::Format::R8G8B8A8_UNORM)?;
+    let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg"))?;
+    // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting.
+    let colour = parvo::texture::upload_rgba8(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB)?;
+    let water = parvo::texture::load_rgba8(&assets.join("earth-water.png"))?;
+    let water = parvo::texture::upload_rgba8(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM)?;
+    // Bilinear; u repeats (the date line: texel 0 and texel W−1 are neighbours), v clamps
+    // (nothing lies beyond the poles in the image).
+    let desc = SamplerDesc {
+        address: [
+            vk::SamplerAddressMode::REPEAT,
+            vk::SamplerAddressMode::CLAMP_TO_EDGE,
+            vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        ],
+        ..SamplerDesc::LINEAR
+    };
+    let sampler = Sampler::new(device, "earth bilinear", desc)?;
+    Ok(EarthTextures { normal_map, normal_map_rgba, normal_map_image, colour, water, sampler })
+}
+
+/// One draw of a sphere mesh with one pipeline: buffers, uniform block, descriptors.
+struct SpherePass {
+    pipeline: GraphicsPipeline,
+    set: DescriptorSet,
+    _globals: Buffer,
+    vertices: Buffer,
+    indices: Buffer,
+    index_count: u32,
+    device: Arc<Device>,
+}
+
+impl SpherePass {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        device: &Arc<Device>,
+        name: &str,
+        mesh: &SphereMesh,
+        (vert, frag): (&[u32], &[u32]),
+        textures: &[vk::ImageView],
+        sampler: Option<&Sampler>,
+        globals: &Globals,
+        color_format: vk::Format,
+    ) -> Result<Self> {
+        let ubo =
+            Buffer::with_data(device, &format!("{name} globals"), vk::BufferUsageFlags::UNIFORM_BUFFER, &[*globals])?;
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let mut bindings = vec![Binding::Uniform { buffer: ubo.raw, stages }];
+        for &view in textures {
+            let sampler = sampler.ok_or_else(|| Error::invalid("sphere pass", "textures need a sampler"))?;
+            bindings.push(Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT });
+        }
+        let set = DescriptorSet::new(device, name, &bindings)?;
+        let vertex_bindings = mesh.layout.bindings();
+        let vertex_attributes = mesh.layout.attributes();
+        let set_layouts = [set.layout];
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &vertex_bindings,
+                vertex_attributes: &vertex_attributes,
+                set_layouts: &set_layouts,
+                // The sphere is convex: culling the far half is all the hidden-surface
+                // removal it needs, no depth buffer.
+                cull_mode: vk::CullModeFlags::BACK,
+                ..GraphicsDesc::new(name, vert, frag, color_format)
+            },
+        )?;
+        let vertices = Buffer::with_data(
+            device,
+            &format!("{name} vertices"),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &mesh.vertices,
+        )?;
+        let indices =
+            Buffer::with_data(device, &format!("{name} indices"), vk::BufferUsageFlags::INDEX_BUFFER, &mesh.indices)?;
+        Ok(SpherePass {
+            pipeline,
+            set,
+            _globals: ubo,
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            device: device.clone(),
+        })
+    }
+
+    /// Renders into `target` and returns the GPU milliseconds. The background is black space;
+    /// its alpha is 0 only in float targets, where alpha 1 marks the pixels the sphere covers.
+    fn render(&self, target: &OffscreenTarget, what: &str) -> Result<f64> {
+        let alpha = if target.color.desc.format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 };
+        target.render(what, [0.0, 0.0, 0.0, alpha], |cmd| {
+            self.pipeline.bind(cmd, Some(self.set.set));
+            parvo::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
+            Ok(())
+        })
+    }
+}
+
+/// What an Earth render writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Output {
+    /// Stage b: grey, normal-mapped.
+    Relief,
+    /// Stage c: the colour texture, normal-mapped, ocean highlight.
+    Earth,
+    /// The world-space normal as a float colour (accuracy measurements).
+    Normals,
+}
+
+/// The vertex shader, fragment shader and vertex layout for `frame` and `output`. Only the
+/// MikkTSpace variant carries a tangent per vertex.
+fn shaders_for(frame: TangentFrame, output: Output) -> (&'static [u32], &'static [u32], VertexLayout) {
+    use TangentFrame as F;
+    let frag = match (output, frame) {
+        (Output::Relief, F::Slide) => shaders::EARTH_FRAG_RELIEF_SLIDE,
+        (Output::Relief, F::StableOnb) => shaders::EARTH_FRAG_RELIEF_STABLE_ONB,
+        (Output::Relief, F::Analytic) => shaders::EARTH_FRAG_RELIEF_ANALYTIC,
+        (Output::Relief, F::MikkTSpace) => shaders::EARTH_FRAG_RELIEF_MIKKTSPACE,
+        (Output::Relief, F::Derivatives) => shaders::EARTH_FRAG_RELIEF_DERIVATIVES,
+        (Output::Earth, F::Slide) => shaders::EARTH_FRAG_EARTH_SLIDE,
+        (Output::Earth, F::StableOnb) => shaders::EARTH_FRAG_EARTH_STABLE_ONB,
+        (Output::Earth, F::Analytic) => shaders::EARTH_FRAG_EARTH_ANALYTIC,
+        (Output::Earth, F::MikkTSpace) => shaders::EARTH_FRAG_EARTH_MIKKTSPACE,
+        (Output::Earth, F::Derivatives) => shaders::EARTH_FRAG_EARTH_DERIVATIVES,
+        (Output::Normals, F::Slide) => shaders::EARTH_FRAG_NORMALS_SLIDE,
+        (Output::Normals, F::StableOnb) => shaders::EARTH_FRAG_NORMALS_STABLE_ONB,
+        (Output::Normals, F::Analytic) => shaders::EARTH_FRAG_NORMALS_ANALYTIC,
+        (Output::Normals, F::MikkTSpace) => shaders::EARTH_FRAG_NORMALS_MIKKTSPACE,
+        (Output::Normals, F::Derivatives) => shaders::EARTH_FRAG_NORMALS_DERIVATIVES,
+    };
+    // The fragment shader needs the position for the view vector (stage c) and for the
+    // derivative frame; the vertex shader passes it on only then.
+    let position = output == Output::Earth || frame == F::Derivatives;
+    let vert = match (frame, position) {
+        (F::MikkTSpace, false) => shaders::EARTH_VERT_MIKKTSPACE,
+        (F::MikkTSpace, true) => shaders::EARTH_VERT_MIKKTSPACE_POSITION,
+        (_, false) => shaders::EARTH_VERT_UV,
+        (_, true) => shaders::EARTH_VERT_UV_POSITION,
+    };
+    let layout = match frame {
+        F::MikkTSpace => VertexLayout::POSITION_NORMAL_UV_TANGENT,
+        _ => VertexLayout::POSITION_NORMAL_UV,
+    };
+    (vert, frag, layout)
+}
+
+/// Stage a's two spheres: per vertex (`per_vertex`) or per pixel, `segments` segments, into a
+/// target of `format`. Grey albedo 1 and no ambient in a float target give the diffuse term
+/// itself; returns the target (for readback) and the GPU milliseconds of each of `repeats`
+/// frames.
+pub fn render_diffuse(
+    device: &Arc<Device>,
+    opts: &Options,
+    segments: u32,
+    per_vertex: bool,
+    (albedo, ambient, format): (f32, f32, vk::Format),
+    repeats: usize,
+) -> Result<(OffscreenTarget, Vec<f64>)> {
+    let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?;
+    let shaders = if per_vertex {
+        (shaders::EARTH_VERT_GOURAUD, shaders::EARTH_FRAG_GOURAUD)
+    } else {
+        (shaders::EARTH_VERT_LIT, shaders::EARTH_FRAG_LIT_VERTEX_NORMAL)
+    };
+    let name = if per_vertex { "per-vertex sphere" } else { "per-pixel sphere" };
+    let globals = Globals::new(opts, albedo, ambient);
+    let pass = SpherePass::new(device, name, &mesh, shaders, &[], None, &globals, format)?;
+    let target = OffscreenTarget::new(device, name, opts.width, opts.height, format, false)?;
+    let times = (0..repeats.max(1)).map(|_| pass.render(&target, name)).collect::<Result<Vec<f64>>>()?;
+    Ok((target, times))
+}
+
+/// Stage a: per-vertex (left) and per-pixel (right) diffuse lighting of the coarse sphere.
+pub fn render_stage_a(device: &Arc<Device>, opts: &Options) -> Result<image::RgbaImage> {
+    // Albedo 0.8 (a light grey) and a faint ambient so the night side is not pure black.
+    let look = (0.8, 0.02, vk::Format::R8G8B8A8_SRGB);
+    let (left, _) = render_diffuse(device, opts, opts.lighting_segments, true, look, 1)?;
+    let (right, _) = render_diffuse(device, opts, opts.lighting_segments, false, look, 1)?;
+    let (left, right) = (left.read_rgba8()?, right.read_rgba8()?);
+    let mut both = image::RgbaImage::new(opts.width * 2, opts.height);
+    image::imageops::replace(&mut both, &left, 0, 0);
+    image::imageops::replace(&mut both, &right, i64::from(opts.width), 0);
+    Ok(both)
+}
+
+/// Renders the normal-mapped Earth sphere (`output`, tangent frame `frame`) `repeats` times;
+/// returns the target and the GPU milliseconds of each frame.
+pub fn render_earth_sphere(
+    device: &Arc<Device>,
+    opts: &Options,
+    textures: &EarthTextures,
+    frame: TangentFrame,
+    output: Output,
+    repeats: usize,
+) -> Result<(OffscreenTarget, Vec<f64>)> {
+    let (vert, frag, layout) = shaders_for(frame, output);
+    let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
+    let (format, globals, views) = match output {
+        Output::Relief => {
+            (vk::Format::R8G8B8A8_SRGB, Globals::new(opts, 0.8, 0.02), vec![textures.normal_map_image.view])
+        }
+        Output::Earth => (
+            vk::Format::R8G8B8A8_SRGB,
+            Globals::new(opts, 1.0, 0.02),
+            vec![textures.normal_map_image.view, textures.colour.view, textures.water.view],
+        ),
+        Output::Normals => {
+            (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![textures.normal_map_image.view])
+        }
+    };
+    let name = format!("earth {output:?} {}", frame.name());
+    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &views, Some(&textures.sampler), &globals, format)?;
+    let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
+    let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
+    Ok((target, times))
+}
+
+/// Stage b (relief) or c (Earth) as an image.
+pub fn render_stage(
+    device: &Arc<Device>,
+    opts: &Options,
+    textures: &EarthTextures,
+    output: Output,
+) -> Result<image::RgbaImage> {
+    render_earth_sphere(device, opts, textures, opts.frame, output, 1)?.0.read_rgba8()
+}
+
+/// The world-space normals the GPU computes with `frame` (RGBA32F; alpha 1 where the sphere
+/// covers the pixel) and the GPU milliseconds of each of `repeats` frames.
+pub fn render_normals(
+    device: &Arc<Device>,
+    opts: &Options,
+    textures: &EarthTextures,
+    frame: TangentFrame,
+    repeats: usize,
+) -> Result<(Vec<f32>, Vec<f64>)> {
+    let (target, times) = render_earth_sphere(device, opts, textures, frame, Output::Normals, repeats)?;
+    Ok((target.read_f32()?, times))
+}
+
+/// The truth, on the CPU in f64: for every pixel, the ray through its centre hits the exact
+/// sphere; at that point the normal map is sampled (bilinear, as the GPU does) at the exact
+/// uv and applied in the exact east/north frame, and turned to world space. `None` where the
+/// ray misses.
+pub fn reference_normals(opts: &Options, normal_map_rgba: &image::RgbaImage) -> Vec<Option<DVec3>> {
+    let model = opts.model();
+    per_pixel_hits(opts, |local| {
+        let (u, v) = sphere::dir_to_uv(local);
+        let n_tex = normal_map::sample_bilinear(normal_map_rgba, u, v);
+        let (east, north) = sphere::east_north(local);
+        model * (east * n_tex.x + north * n_tex.y + local * n_tex.z).normalize()
+    })
+}
+
+/// The analytic per-pixel diffuse term max(0, n·l) with the exact sphere normal.
+pub fn reference_diffuse(opts: &Options) -> Vec<Option<f64>> {
+    let (model, light) = (opts.model(), opts.light());
+    per_pixel_hits(opts, |local| (model * local).dot(light).max(0.0))
+}
+
+/// Calls `f(hit)` with the local-space point where each pixel's ray hits the unit sphere.
+fn per_pixel_hits<T>(opts: &Options, f: impl Fn(DVec3) -> T) -> Vec<Option<T>> {
+    let camera = opts.camera();
+    // World = model · local; the model is a rotation, so local = modelᵀ · world.
+    let to_local = opts.model().transpose();
+    let (w, h) = (opts.width, opts.height);
+    let mut out = Vec::with_capacity(w as usize * h as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let (origin, dir) = camera.pixel_ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
+            out.push(sphere::ray_unit_sphere(to_local * origin, to_local * dir).map(&f));
+        }
+    }
+    out
+}
+
+/// Angular error of a normal image against the reference, over the pixels both cover.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AngleStats {
+    /// Mean angle in degrees (finite pixels only).
+    pub mean_deg: f64,
+    /// 95th percentile in degrees.
+    pub p95_deg: f64,
+    /// Maximum in degrees.
+    pub max_deg: f64,
+    /// Covered pixels whose normal is NaN or infinite.
+    pub nan_pixels: usize,
+    /// Pixels compared.
+    pub pixels: usize,
+}
+
+/// Compares RGBA32F normals (alpha 1 = covered) with `reference`.
+pub fn compare_normals(gpu: &[f32], reference: &[Option<DVec3>]) -> AngleStats {
+    let mut angles = Vec::new();
+    let mut nan_pixels = 0;
+    for (px, want) in gpu.chunks_exact(4).zip(reference) {
+        let (Some(want), true) = (want, px[3] == 1.0) else { continue };
+        let got = DVec3::new(f64::from(px[0]), f64::from(px[1]), f64::from(px[2]));
+        if !got.is_finite() {
+            nan_pixels += 1;
+            continue;
+        }
+        angles.push(got.cross(*want).length().atan2(got.dot(*want)).to_degrees());
+    }
+    angles.sort_by(f64::total_cmp);
+    let n = angles.len();
+    if n == 0 {
+        return AngleStats { nan_pixels, ..Default::default() };
+    }
+    AngleStats {
+        mean_deg: angles.iter().sum::<f64>() / n as f64,
+        p95_deg: angles[((n - 1) as f64 * 0.95).round() as usize],
+        max_deg: angles[n - 1],
+        nan_pixels,
+        pixels: n + nan_pixels,
+    }
+}
+
+fn out_path(opts: &Options, name: &str) -> PathBuf {
+    opts.common.out.join(name)
+}
+
+fn main() -> ExitCode {
+    lesson::main(|| {
+        let opts = Options::parse();
+        let device = opts.common.open_device()?;
+        let segments = opts.earth_segments()?;
+        let radius_px = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), f64::from(opts.height));
+        println!(
+            "Earth sphere: {segments} segments, {} triangles; on-screen radius {radius_px:.0} px, silhouette error {:.2} px",
+            SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count(),
+            sphere::silhouette_error_px(segments, opts.distance, opts.fov.to_radians(), f64::from(opts.height))
+        );
+
+        lesson::save_png(&out_path(&opts, "task6_earth_a_lighting.png"), &render_stage_a(&device, &opts)?)?;
+
+        let textures = load_textures(&device, &opts)?;
+        println!(
+            "normal map {}x{} at exaggeration {}: mean blue {:.4} (255 = flat; normal maps are blue because most of a surface is nearly flat)",
+            textures.normal_map.width,
+            textures.normal_map.height,
+            opts.exaggeration,
+            textures.normal_map.mean_blue()
+        );
+        lesson::save_png(&out_path(&opts, "task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
+        println!("tangent frame: {}", opts.frame.name());
+        let b = render_stage(&device, &opts, &textures, Output::Relief)?;
+        lesson::save_png(&out_path(&opts, "task6_earth_b_normal_map.png"), &b)?;
+        let c = render_stage(&device, &opts, &textures, Output::Earth)?;
+        lesson::save_png(&out_path(&opts, "task6_earth_c_earth.png"), &c)?;
+        drop(textures);
+        lesson::finish(&device)
+    })
+}
