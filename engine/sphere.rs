@@ -22,7 +22,7 @@
 //! ([`SphereMesh::generate_mikktspace_tangents`]) only for the variant that uses it.
 
 use ash::vk;
-use glam::{DVec3, Vec2, Vec3, Vec4};
+use glam::{DVec2, DVec3, Vec2, Vec3, Vec4};
 
 use crate::error::{Error, Result};
 
@@ -158,19 +158,11 @@ impl SphereMesh {
                 uvs.push(Vec2::new(u as f32, v as f32));
             }
         }
-        let at = |r: u32, s: u32| r * columns + s;
         let mut indices = Vec::new();
         for r in 0..rings {
             for s in 0..segments {
-                // a (top-left), b (bottom-left), c (bottom-right), d (top-right): v grows to
-                // the south, u to the east, so a→b→c is counter-clockwise seen from outside.
-                let (a, b, c, d) = (at(r, s), at(r + 1, s), at(r + 1, s + 1), at(r, s + 1));
-                if r == 0 {
-                    indices.extend([a, b, c]); // a is the north pole vertex of segment s
-                } else if r == rings - 1 {
-                    indices.extend([a, b, d]); // b is the south pole vertex of segment s
-                } else {
-                    indices.extend([a, b, c, a, c, d]);
+                for t in quad_triangles(segments, r, s) {
+                    indices.extend(t);
                 }
             }
         }
@@ -258,6 +250,75 @@ impl SphereMesh {
     }
 }
 
+/// The triangles (vertex indices, counter-clockwise seen from outside) of quad (`ring`,
+/// `segment`) of a sphere with `segments` segments: two, or one next to a pole.
+pub fn quad_triangles(segments: u32, ring: u32, segment: u32) -> Vec<[u32; 3]> {
+    let (rings, columns) = (segments / 2, segments + 1);
+    let at = |r: u32, s: u32| r * columns + s;
+    let (r, s) = (ring, segment);
+    // a (top-left), b (bottom-left), c (bottom-right), d (top-right): v grows to the south,
+    // u to the east, so a→b→c is counter-clockwise seen from outside.
+    let (a, b, c, d) = (at(r, s), at(r + 1, s), at(r + 1, s + 1), at(r, s + 1));
+    if r == 0 {
+        vec![[a, b, c]] // a is the north pole vertex of segment s
+    } else if r == rings - 1 {
+        vec![[a, b, d]] // b is the south pole vertex of segment s
+    } else {
+        vec![[a, b, c], [a, c, d]]
+    }
+}
+
+impl SphereMesh {
+    /// Where the ray `origin + t·dir` first meets the *mesh* (not the sphere), with the
+    /// texture coordinates interpolated there, as the rasteriser's perspective-correct
+    /// interpolation gives them: barycentric weights of the 3D hit point. The mesh must have
+    /// texture coordinates. Only the quads around the sphere hit are tested, which is where
+    /// the mesh hit must be (the mesh lies within [`max_depth`] of the sphere).
+    pub fn ray_hit(&self, origin: DVec3, dir: DVec3) -> Option<(DVec3, DVec2)> {
+        let f = self.layout.floats();
+        let vertex = |i: u32| {
+            let v = &self.vertices[i as usize * f..];
+            (
+                DVec3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])),
+                DVec2::new(f64::from(v[6]), f64::from(v[7])),
+            )
+        };
+        // The mesh lies inside the sphere: a ray that misses the sphere misses the mesh.
+        let on_sphere = ray_unit_sphere(origin, dir)?;
+        let (u, v) = dir_to_uv(on_sphere);
+        let s0 = (u * f64::from(self.segments)).floor() as i64;
+        let r0 = (v * f64::from(self.rings)).floor() as i64;
+        let dir = dir.normalize();
+        let mut best: Option<(f64, DVec3, DVec2)> = None;
+        for r in (r0 - 2).max(0)..=(r0 + 2).min(i64::from(self.rings) - 1) {
+            for ds in -2..=2 {
+                let s = (s0 + ds).rem_euclid(i64::from(self.segments)) as u32;
+                for t in quad_triangles(self.segments, r as u32, s) {
+                    let [(p0, uv0), (p1, uv1), (p2, uv2)] = t.map(vertex);
+                    // Möller-Trumbore.
+                    let (e1, e2) = (p1 - p0, p2 - p0);
+                    let pv = dir.cross(e2);
+                    let det = e1.dot(pv);
+                    if det.abs() < 1e-14 {
+                        continue;
+                    }
+                    let tv = origin - p0;
+                    let b1 = tv.dot(pv) / det;
+                    let qv = tv.cross(e1);
+                    let b2 = dir.dot(qv) / det;
+                    let dist = e2.dot(qv) / det;
+                    let inside = (-1e-9..=1.0 + 1e-9).contains(&b1) && b2 >= -1e-9 && b1 + b2 <= 1.0 + 1e-9;
+                    if inside && dist > 0.0 && best.is_none_or(|(d, _, _)| dist < d) {
+                        let uv = uv0 * (1.0 - b1 - b2) + uv1 * b1 + uv2 * b2;
+                        best = Some((dist, origin + dir * dist, uv));
+                    }
+                }
+            }
+        }
+        best.map(|(_, p, uv)| (p, uv))
+    }
+}
+
 /// How far (in radii) the mesh with `segments` can lie inside the unit sphere.
 ///
 /// Each triangle's vertices lie on the sphere, so its plane is √(1 − ρ²) from the centre,
@@ -309,7 +370,7 @@ pub fn silhouette_error_px(segments: u32, distance: f64, fov_y: f64, height_px: 
 /// The smallest even segment count whose silhouette error is below `max_error_px` (parvo uses
 /// half a pixel) for a unit sphere seen from `distance` with `fov_y` on `height_px` rows.
 pub fn segments_for_view(distance: f64, fov_y: f64, height_px: f64, max_error_px: f64) -> Result<u32> {
-    if !(distance > 1.0) {
+    if distance.is_nan() || distance <= 1.0 {
         return Err(Error::invalid("camera distance", format!("{distance}: the eye must be outside the sphere (> 1)")));
     }
     (2..=4096)

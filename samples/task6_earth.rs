@@ -460,6 +460,46 @@ pub fn reference_normals(opts: &Options, normal_map_rgba: &image::RgbaImage) -> 
     })
 }
 
+/// The truth *as the mesh samples it*: the ray meets the flat triangles (not the sphere);
+/// at that point's interpolated uv the normal map is sampled and applied in the exact
+/// east/north frame of the sphere point with that uv. A perfect tangent frame on this mesh
+/// would give exactly this, so the GPU's difference from it is the frame's own error, and
+/// its difference from [`reference_normals`] is the error of sampling the map on flat
+/// triangles (common to every frame, and falling with the square of the segment count).
+pub fn reference_normals_on_mesh(opts: &Options, normal_map_rgba: &image::RgbaImage) -> Result<Vec<Option<DVec3>>> {
+    let mesh = SphereMesh::new(opts.earth_segments()?, VertexLayout::POSITION_NORMAL_UV)?;
+    let model = opts.model();
+    let camera = opts.camera();
+    let to_local = model.transpose();
+    let (w, h) = (opts.width, opts.height);
+    let mut out = Vec::with_capacity(w as usize * h as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let (origin, dir) = camera.pixel_ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
+            out.push(mesh.ray_hit(to_local * origin, to_local * dir).map(|(_, uv)| {
+                let n_tex = normal_map::sample_bilinear(normal_map_rgba, uv.x, uv.y);
+                let (lat, lon) = normal_map::uv_to_lat_lon(uv.x, uv.y);
+                let up = sphere::lat_lon_to_dir(lat, lon);
+                let (east, north) = sphere::east_north(up);
+                model * (east * n_tex.x + north * n_tex.y + up * n_tex.z).normalize()
+            }));
+        }
+    }
+    Ok(out)
+}
+
+/// Angular error between two reference normal images (where both exist).
+pub fn compare_references(a: &[Option<DVec3>], b: &[Option<DVec3>]) -> AngleStats {
+    let as_gpu: Vec<f32> = a
+        .iter()
+        .flat_map(|n| match n {
+            Some(n) => [n.x as f32, n.y as f32, n.z as f32, 1.0],
+            None => [0.0; 4],
+        })
+        .collect();
+    compare_normals(&as_gpu, b)
+}
+
 /// The analytic per-pixel diffuse term max(0, n·l) with the exact sphere normal.
 pub fn reference_diffuse(opts: &Options) -> Vec<Option<f64>> {
     let (model, light) = (opts.model(), opts.light());
@@ -522,6 +562,21 @@ pub fn compare_normals(gpu: &[f32], reference: &[Option<DVec3>]) -> AngleStats {
         nan_pixels,
         pixels: n + nan_pixels,
     }
+}
+
+/// Mean and maximum absolute difference of a float diffuse image (red channel, alpha 1 =
+/// covered) from the analytic per-pixel diffuse, over the pixels both cover.
+pub fn compare_diffuse(gpu: &[f32], reference: &[Option<f64>]) -> (f64, f64) {
+    let (mut sum, mut max, mut n) = (0.0, 0.0f64, 0usize);
+    for (px, want) in gpu.chunks_exact(4).zip(reference) {
+        if let (Some(want), true) = (want, px[3] == 1.0) {
+            let err = (f64::from(px[0]) - want).abs();
+            sum += err;
+            max = max.max(err);
+            n += 1;
+        }
+    }
+    (sum / n.max(1) as f64, max)
 }
 
 fn out_path(opts: &Options, name: &str) -> PathBuf {

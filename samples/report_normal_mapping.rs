@@ -1,0 +1,160 @@
+//! # Report: normal mapping, speed against error (`make report`)
+//!
+//! Slide part 2, "Normal mapping" [Normal mapping, Модуляция нормалей] and Task #6.
+//! Writes two tables to `out/report/`:
+//!
+//! * `tangent_frames.csv`: for each tangent frame, the GPU time of one frame (median of 20
+//!   after 5 warm-up frames) and the angular error of the world-space normal against the
+//!   truth (the normal map applied in the exact east/north frame of the exact sphere,
+//!   computed on the CPU in f64), in a view centred on the slide's singular direction
+//!   (1,1,1)/√3, and the number of NaN pixels.
+//! * `lighting.csv`: per-vertex against per-pixel diffuse lighting at increasing sphere
+//!   tessellation: triangles, GPU time, and the error against the analytic per-pixel answer
+//!   max(0, n·l) on the exact sphere.
+//!
+//! Validation is off here so the timings measure the driver, not the layer; the tests run
+//! the same code with validation on.
+
+#[allow(dead_code)]
+#[path = "task6_earth.rs"]
+mod task6;
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+
+use parvo::sphere::{SphereMesh, VertexLayout};
+use parvo::tangent_frames::TangentFrame;
+use parvo::{vk, Device, DeviceConfig, Error, Result, Validation};
+
+/// Frames thrown away before timing (the first pays for shader compilation in the driver).
+const WARM_UP: usize = 5;
+/// Frames timed; the median is reported (robust against a scheduler hiccup on a CPU driver).
+const TIMED: usize = 20;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn timed(times: &[f64]) -> f64 {
+    median(times[WARM_UP..].to_vec())
+}
+
+/// The view of the accuracy measurements: 512×512, centred on (1,1,1)/√3, which in the
+/// Earth's local axes is latitude asin(1/√3) = 35.26° N, longitude 45° E (Iraq and Iran).
+pub fn accuracy_view() -> task6::Options {
+    let mut opts = task6::Options::defaults();
+    opts.width = 512;
+    opts.height = 512;
+    opts.view_lat = (1.0f64 / 3f64.sqrt()).asin().to_degrees();
+    opts.view_lon = 45.0;
+    opts
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    parvo::lesson::main(|| {
+        let device = Device::new(&DeviceConfig { validation: Some(Validation::Off), ..Default::default() })?;
+        let dir = Path::new("out/report");
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            action: "cannot create",
+            path: dir.into(),
+            source,
+        })?;
+
+        // ---- Tangent frames: speed and accuracy --------------------------------------------
+        let opts = accuracy_view();
+        let textures = task6::load_textures(&device, &opts)?;
+        let truth = task6::reference_normals(&opts, &textures.normal_map_rgba);
+        let on_mesh = task6::reference_normals_on_mesh(&opts, &textures.normal_map_rgba)?;
+        let mut csv = String::from("variant,gpu_ms,mean_deg,p95_deg,max_deg,nan_pixels\n");
+        // The same, against the truth as this mesh samples it: the frame's own error. Its
+        // first row is the mesh's share, common to all frames.
+        let m = task6::compare_references(&on_mesh, &truth);
+        let mut frame_only = String::from("variant,mean_deg,p95_deg,max_deg,nan_pixels\n");
+        let _ = writeln!(frame_only, "mesh_sampling,{:.3},{:.3},{:.3},0", m.mean_deg, m.p95_deg, m.max_deg);
+        println!("{:<12} {:>8} {:>9} {:>8} {:>8} {:>5}", "variant", "gpu_ms", "mean_deg", "p95_deg", "max_deg", "nan");
+        for frame in TangentFrame::ALL {
+            let (normals, times) = task6::render_normals(&device, &opts, &textures, frame, WARM_UP + TIMED)?;
+            let s = task6::compare_normals(&normals, &truth);
+            let f = task6::compare_normals(&normals, &on_mesh);
+            let _ = writeln!(
+                frame_only,
+                "{},{:.3},{:.3},{:.3},{}",
+                frame.name(),
+                f.mean_deg,
+                f.p95_deg,
+                f.max_deg,
+                f.nan_pixels
+            );
+            let ms = timed(&times);
+            let _ = writeln!(
+                csv,
+                "{},{ms:.3},{:.3},{:.3},{:.3},{}",
+                frame.name(),
+                s.mean_deg,
+                s.p95_deg,
+                s.max_deg,
+                s.nan_pixels
+            );
+            println!(
+                "{:<12} {ms:>8.3} {:>9.3} {:>8.3} {:>8.3} {:>5}",
+                frame.name(),
+                s.mean_deg,
+                s.p95_deg,
+                s.max_deg,
+                s.nan_pixels
+            );
+        }
+        write(&dir.join("tangent_frames.csv"), &csv)?;
+        write(&dir.join("tangent_frames_vs_mesh.csv"), &frame_only)?;
+        print!("{frame_only}");
+
+        // The mesh's share falls with the square of the segment count (the flat triangles'
+        // distance from the sphere), the frame's does not: the analytic frame at finer meshes.
+        let mut conv = String::from("segments,triangles,mean_deg,p95_deg,max_deg\n");
+        for segments in [opts.earth_segments()?, 128, 256, 512] {
+            let mut o = opts.clone();
+            o.segments = Some(segments);
+            let (normals, _) = task6::render_normals(&device, &o, &textures, TangentFrame::Analytic, 1)?;
+            let s = task6::compare_normals(&normals, &truth);
+            let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
+            let _ = writeln!(conv, "{segments},{triangles},{:.3},{:.3},{:.3}", s.mean_deg, s.p95_deg, s.max_deg);
+        }
+        write(&dir.join("tangent_frames_tessellation.csv"), &conv)?;
+        print!("{conv}");
+        drop(textures);
+
+        // ---- Lighting: per vertex against per pixel ------------------------------------------
+        let mut opts = task6::Options::defaults();
+        opts.width = 512;
+        opts.height = 512;
+        let truth = task6::reference_diffuse(&opts);
+        let mut csv = String::from(
+            "segments,triangles,per_vertex_gpu_ms,per_vertex_mean_err,per_vertex_max_err,per_pixel_gpu_ms,per_pixel_mean_err,per_pixel_max_err\n",
+        );
+        // Albedo 1, no ambient, a float target: the pixel value is the diffuse term itself.
+        let measure = (1.0, 0.0, vk::Format::R32G32B32A32_SFLOAT);
+        for segments in [8u32, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256] {
+            let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
+            let mut row = format!("{segments},{triangles}");
+            for per_vertex in [true, false] {
+                let (target, times) =
+                    task6::render_diffuse(&device, &opts, segments, per_vertex, measure, WARM_UP + TIMED)?;
+                let (mean, max) = task6::compare_diffuse(&target.read_f32()?, &truth);
+                let _ = write!(row, ",{:.3},{mean:.5},{max:.5}", timed(&times));
+            }
+            println!("{row}");
+            csv.push_str(&row);
+            csv.push('\n');
+        }
+        write(&dir.join("lighting.csv"), &csv)?;
+        Ok(())
+    })
+}
