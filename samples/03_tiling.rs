@@ -235,19 +235,14 @@ pub fn precision_table(scene: &PrecisionScene, ks: &[u32]) -> Result<Vec<Precisi
         .collect()
 }
 
-fn run(args: Args) -> Result<()> {
-    let device = args.common.open_device()?;
-    let out = &args.common.out;
-    save_png(&out.join("03_tiling_wallpaper.png"), &wallpaper(&device, args.repeats, 384)?)?;
-    save_png(&out.join("03_tiling_address_modes.png"), &address_modes(&device, 192)?)?;
-
-    let scene = PrecisionScene::new(&device, PRECISION_SIZE)?;
+/// The precision picture: for k = 0, 10, 14, 16, the naive image, its error ×8, and the
+/// fixed path's error ×8, each a 96×96 crop (about 6×6 texels, enough to see the staircase).
+pub fn precision_picture(scene: &PrecisionScene) -> Result<image::RgbaImage> {
     let shown = [0u32, 10, 14, 16];
     let truth = scene.naive(FRACTION)?;
     let (mut images, mut naive_err, mut fixed_err) = (Vec::new(), Vec::new(), Vec::new());
     for &k in &shown {
         let offset = f64::from(1u32 << k) + FRACTION;
-        // A 96×96 crop (about 6×6 texels) is enough to see the staircase of the naive path.
         let crop = |img: &image::RgbaImage| image::imageops::crop_imm(img, 0, 0, 96, 96).to_image();
         let naive = scene.naive(offset)?;
         naive_err.push(crop(&amplified_difference(&truth, &naive)));
@@ -255,7 +250,17 @@ fn run(args: Args) -> Result<()> {
         images.push(crop(&naive));
     }
     let panels: Vec<&image::RgbaImage> = images.iter().chain(&naive_err).chain(&fixed_err).collect();
-    save_png(&out.join("03_tiling_precision.png"), &grid(&panels, shown.len()))?;
+    Ok(grid(&panels, shown.len()))
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let out = &args.common.out;
+    save_png(&out.join("03_tiling_wallpaper.png"), &wallpaper(&device, args.repeats, 384)?)?;
+    save_png(&out.join("03_tiling_address_modes.png"), &address_modes(&device, 192)?)?;
+
+    let scene = PrecisionScene::new(&device, PRECISION_SIZE)?;
+    save_png(&out.join("03_tiling_precision.png"), &precision_picture(&scene)?)?;
 
     lesson::finish(&device)
 }
