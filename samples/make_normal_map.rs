@@ -51,7 +51,7 @@ fn main() -> ExitCode {
         parvo::lesson::save_png(&opts.output, &map.to_rgba8())?;
         let steepest = map.normals.iter().map(|n| n.z.clamp(-1.0, 1.0).acos().to_degrees()).fold(0.0f32, f32::max);
         println!(
-            "{}x{} texels, exaggeration {}: mean blue {:.4} of 255 (1 = all flat), steepest tilt {steepest:.1}°",
+            "{}x{} texels, exaggeration {}: mean blue {:.4} (1 = every texel flat, code 255), steepest tilt {steepest:.1}°",
             map.width,
             map.height,
             opts.exaggeration,

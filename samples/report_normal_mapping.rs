@@ -58,6 +58,47 @@ fn write(path: &Path, text: &str) -> Result<()> {
     Ok(())
 }
 
+/// A log-log plot of `series` (points (x, y), colour) as a PNG, with no text: plotters'
+/// bitmap backend draws labels only with a font library, so the axes are described in
+/// `docs/normal_mapping.md` instead. Mesh lines mark each power of ten.
+fn plot(path: &Path, series: &[(Vec<(f64, f64)>, plotters::style::RGBColor)]) -> Result<()> {
+    use plotters::prelude::*;
+    let fail = |e: &dyn std::fmt::Display| Error::Image { path: path.into(), message: format!("cannot plot: {e}") };
+    let points = series.iter().flat_map(|(s, _)| s.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in points {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    // Whole decades, so each grid line is a power of ten.
+    let (x0, x1) = (10f64.powf(x0.log10().floor()), 10f64.powf(x1.log10().ceil()));
+    let (y0, y1) = (10f64.powf(y0.log10().floor()), 10f64.powf(y1.log10().ceil()));
+    let root = BitMapBackend::new(path, (640, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(20)
+        .x_label_area_size(10)
+        .y_label_area_size(10)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(|e| fail(&e))?;
+    // No configure_mesh(): it draws tick labels, which need a font. A box frames the plot.
+    let frame = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)];
+    chart.draw_series(LineSeries::new(frame, BLACK)).map_err(|e| fail(&e))?;
+    let decades = |a: f64, b: f64| (a.log10().round() as i32..=b.log10().round() as i32).map(|e| 10f64.powi(e));
+    for x in decades(x0, x1) {
+        chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RGBColor(220, 220, 220))).map_err(|e| fail(&e))?;
+    }
+    for y in decades(y0, y1) {
+        chart.draw_series(LineSeries::new([(x0, y), (x1, y)], RGBColor(220, 220, 220))).map_err(|e| fail(&e))?;
+    }
+    for (s, colour) in series {
+        chart.draw_series(LineSeries::new(s.iter().copied(), colour.stroke_width(2))).map_err(|e| fail(&e))?;
+        chart.draw_series(s.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     parvo::lesson::main(|| {
         let device = Device::new(&DeviceConfig { validation: Some(Validation::Off), ..Default::default() })?;
@@ -119,6 +160,7 @@ fn main() -> ExitCode {
         // The mesh's share falls with the square of the segment count (the flat triangles'
         // distance from the sphere), the frame's does not: the analytic frame at finer meshes.
         let mut conv = String::from("segments,triangles,mean_deg,p95_deg,max_deg\n");
+        let mut conv_points = Vec::new();
         for segments in [opts.earth_segments()?, 128, 256, 512] {
             let mut o = opts.clone();
             o.segments = Some(segments);
@@ -126,8 +168,11 @@ fn main() -> ExitCode {
             let s = task6::compare_normals(&normals, &truth);
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let _ = writeln!(conv, "{segments},{triangles},{:.3},{:.3},{:.3}", s.mean_deg, s.p95_deg, s.max_deg);
+            conv_points.push((f64::from(triangles), s.mean_deg));
         }
         write(&dir.join("tangent_frames_tessellation.csv"), &conv)?;
+        // x: triangles, y: mean angular error of the analytic frame against the truth.
+        plot(&dir.join("tangent_frames_tessellation.png"), &[(conv_points, plotters::style::RGBColor(40, 80, 200))])?;
         print!("{conv}");
         drop(textures);
 
@@ -141,6 +186,7 @@ fn main() -> ExitCode {
         );
         // Albedo 1, no ambient, a float target: the pixel value is the diffuse term itself.
         let measure = (1.0, 0.0, vk::Format::R32G32B32A32_SFLOAT);
+        let (mut vertex_err, mut pixel_err) = (Vec::new(), Vec::new());
         for segments in [8u32, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256] {
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let mut row = format!("{segments},{triangles}");
@@ -149,12 +195,22 @@ fn main() -> ExitCode {
                     task6::render_diffuse(&device, &opts, segments, per_vertex, measure, WARM_UP + TIMED)?;
                 let (mean, max) = task6::compare_diffuse(&target.read_f32()?, &truth);
                 let _ = write!(row, ",{:.3},{mean:.5},{max:.5}", timed(&times));
+                let errors = if per_vertex { &mut vertex_err } else { &mut pixel_err };
+                errors.push((f64::from(triangles), mean));
             }
             println!("{row}");
             csv.push_str(&row);
             csv.push('\n');
         }
         write(&dir.join("lighting.csv"), &csv)?;
+        // Red: per vertex; blue: per pixel. x: triangles, y: mean |error| (log-log).
+        plot(
+            &dir.join("lighting.png"),
+            &[
+                (vertex_err, plotters::style::RGBColor(200, 40, 40)),
+                (pixel_err, plotters::style::RGBColor(40, 80, 200)),
+            ],
+        )?;
         Ok(())
     })
 }

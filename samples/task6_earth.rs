@@ -64,8 +64,8 @@ fn parse_frame(s: &str) -> std::result::Result<TangentFrame, String> {
 #[derive(Parser, Clone, Debug)]
 #[command(about = "Task #6: the Earth with a normal map, in the slide's three steps")]
 pub struct Options {
+    /// Device and output folder.
     #[command(flatten)]
-    #[allow(missing_docs)]
     pub common: CommonArgs,
     /// Image width in pixels (stage a is two images side by side).
     #[arg(long, default_value_t = 800)]
@@ -599,7 +599,7 @@ fn main() -> ExitCode {
 
         let textures = load_textures(&device, &opts)?;
         println!(
-            "normal map {}x{} at exaggeration {}: mean blue {:.4} (255 = flat; normal maps are blue because most of a surface is nearly flat)",
+            "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
             textures.normal_map.width,
             textures.normal_map.height,
             opts.exaggeration,
