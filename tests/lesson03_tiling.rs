@@ -19,6 +19,8 @@ fn screenshots() {
     let device = lavapipe();
     check_screenshot("03_tiling_wallpaper", &lesson03::wallpaper(&device, 4, 256).unwrap(), T);
     check_screenshot("03_tiling_address_modes", &lesson03::address_modes(&device, 96).unwrap(), T);
+    let scene = lesson03::PrecisionScene::new(&device, lesson03::PRECISION_SIZE).unwrap();
+    check_screenshot("03_tiling_precision", &lesson03::precision_picture(&scene).unwrap(), T);
     assert_clean(&device);
 }
 

@@ -76,5 +76,7 @@ fn screenshots() {
     let slices: Vec<image::RgbaImage> = (0..3).map(|a| scene.slice(a, 0.5).unwrap()).collect();
     check_screenshot("04_texture_dimensions_slices", &parvo::lesson::grid(&slices.iter().collect::<Vec<_>>(), 3), t);
     check_screenshot("04_texture_dimensions_xray", &scene.xray(30.0, 128).unwrap(), t);
+    let strip = scene.colormap_strip().unwrap();
+    check_screenshot("04_texture_dimensions_1d", &image::imageops::crop_imm(&strip, 0, 0, 128, 32).to_image(), t);
     assert_clean(&device);
 }
