@@ -44,16 +44,37 @@ pub fn finish(device: &Device) -> Result<()> {
     device.instance.check_validation()
 }
 
-/// Writes `img` as a PNG, creating the folder. It writes a temporary file first and renames
-/// it, so a crash or a full disk never leaves a half-written PNG under the final name.
-pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+/// Creates the folder that will hold `path`, if it has one.
+pub fn create_parent(path: &Path) -> Result<()> {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => std::fs::create_dir_all(dir).map_err(|source| Error::Io {
             action: "cannot create folder",
             path: dir.into(),
             source,
-        })?;
+        }),
+        None => Ok(()),
     }
+}
+
+/// A `width`×`height` texture of pseudo-random opaque texels from an integer hash
+/// (deterministic on every machine; `seed` picks the pattern). Any shift of the texture
+/// coordinates by a fraction of a texel changes the filtered result, which is what exactness
+/// tests need.
+pub fn noise_texture(width: u32, height: u32, seed: u32) -> image::RgbaImage {
+    image::RgbaImage::from_fn(width, height, |x, y| {
+        let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ seed;
+        h ^= h >> 15;
+        h = h.wrapping_mul(0x2C1B_3C6D);
+        h ^= h >> 12;
+        let [a, b, c, _] = h.to_le_bytes();
+        image::Rgba([a, b, c, 255])
+    })
+}
+
+/// Writes `img` as a PNG, creating the folder. It writes a temporary file first and renames
+/// it, so a crash or a full disk never leaves a half-written PNG under the final name.
+pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
+    create_parent(path)?;
     let tmp = path.with_extension("png.partial");
     img.save_with_format(&tmp, image::ImageFormat::Png).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);

@@ -75,13 +75,7 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
         (lo - pad)..(hi + pad)
     };
     let (xr, yr) = (range(|p| p.0), range(|p| p.1));
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-            action: "cannot create folder",
-            path: dir.into(),
-            source,
-        })?;
-    }
+    crate::lesson::create_parent(path)?;
     // The backend picks the encoder from the extension, so the temporary name ends in .png.
     let tmp = path.with_extension("partial.png");
     {

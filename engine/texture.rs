@@ -10,26 +10,24 @@ use crate::device::Device;
 use crate::error::{Error, Result};
 use crate::image::{texel_size, Image, ImageDesc};
 
-/// Decodes an image file (PNG, JPEG) to 8-bit RGBA, with an error that names the file.
-pub fn load_rgba8(path: &Path) -> Result<image::RgbaImage> {
+/// Reads and decodes an image file, with errors that name the file.
+fn decode(path: &Path) -> Result<image::DynamicImage> {
     let bytes =
         std::fs::read(path).map_err(|source| Error::Io { action: "cannot read image", path: path.into(), source })?;
-    let img = image::load_from_memory(&bytes).map_err(|e| Error::Image {
+    image::load_from_memory(&bytes).map_err(|e| Error::Image {
         path: path.into(),
         message: format!("cannot decode it ({e}); is it a complete PNG or JPEG file?"),
-    })?;
-    Ok(img.to_rgba8())
+    })
+}
+
+/// Decodes an image file (PNG, JPEG) to 8-bit RGBA, with an error that names the file.
+pub fn load_rgba8(path: &Path) -> Result<image::RgbaImage> {
+    Ok(decode(path)?.to_rgba8())
 }
 
 /// Decodes an image file to 8-bit grey (for height maps), with an error that names the file.
 pub fn load_luma8(path: &Path) -> Result<image::GrayImage> {
-    let bytes =
-        std::fs::read(path).map_err(|source| Error::Io { action: "cannot read image", path: path.into(), source })?;
-    let img = image::load_from_memory(&bytes).map_err(|e| Error::Image {
-        path: path.into(),
-        message: format!("cannot decode it ({e}); is it a complete PNG or JPEG file?"),
-    })?;
-    Ok(img.to_luma8())
+    Ok(decode(path)?.to_luma8())
 }
 
 /// Creates a sampled image and uploads `levels[i]` (tightly packed texels) into mip level `i`;

@@ -184,15 +184,7 @@ pub fn orientation_texture() -> image::RgbaImage {
 
 /// A `width`×`height` texture of pseudo-random texels: any half-texel shift changes it.
 pub fn noise_texture(width: u32, height: u32) -> image::RgbaImage {
-    image::RgbaImage::from_fn(width, height, |x, y| {
-        // A small integer hash (xorshift-multiply); deterministic on every machine.
-        let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ 0xC2B2_AE3D;
-        h ^= h >> 15;
-        h = h.wrapping_mul(0x2C1B_3C6D);
-        h ^= h >> 12;
-        let [a, b, c, _] = h.to_le_bytes();
-        image::Rgba([a, b, c, 255])
-    })
+    lesson::noise_texture(width, height, 0xC2B2_AE3D)
 }
 
 /// The 1:1 case: a W×H texture on a W×H target, the quad filling the target exactly.

@@ -86,14 +86,7 @@ pub fn marker_texture() -> image::RgbaImage {
 /// A `size`×`size` texture of pseudo-random texels (for the precision test: every texel
 /// differs from its neighbours, so any shift in u changes the bilinear result).
 pub fn noise_tile(size: u32) -> image::RgbaImage {
-    image::RgbaImage::from_fn(size, size, |x, y| {
-        let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ 0x27D4_EB2F;
-        h ^= h >> 15;
-        h = h.wrapping_mul(0x2C1B_3C6D);
-        h ^= h >> 13;
-        let [a, b, c, _] = h.to_le_bytes();
-        image::Rgba([a, b, c, 255])
-    })
+    lesson::noise_texture(size, size, 0x27D4_EB2F)
 }
 
 /// Draws `tex` over the whole `size`×`size` target with UVs from `uv0` to `uv1`.
