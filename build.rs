@@ -5,8 +5,8 @@
 //! * `#include "x.glsl"` is resolved next to the including file, then in `shaders-glsl/include/`.
 //! * Variants: a line `// @variant NAME DEFINE[=VALUE] ...` in a shader compiles it once per
 //!   variant with those macros defined. A file with variants is compiled only as its variants.
-//! * The constant for `earth.frag` variant `slide` is `EARTH_FRAG_SLIDE`; without variants the
-//!   constant for `quad.vert` is `QUAD_VERT`. Each is a `&[u32]`, so it is 4-byte aligned by
+//! * The constant for `bicubic.frag` variant `bspline4` is `BICUBIC_FRAG_BSPLINE4`; without
+//!   variants the constant for `texture_quad.vert` is `TEXTURE_QUAD_VERT`. Each is a `&[u32]`, so it is 4-byte aligned by
 //!   construction (SPIR-V is a stream of 32-bit words; a `&[u8]` from `include_bytes!` is not).
 //! * A GLSL error stops the build with glslang's `file:line: error: ...` message.
 //!

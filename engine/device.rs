@@ -106,9 +106,11 @@ impl Device {
         let chosen = match &wanted {
             Some(w) => {
                 let needle = w.to_lowercase().replace("lavapipe", "llvmpipe");
-                candidates.iter().find(|(i, _, p, _)| {
-                    needle.parse::<usize>().ok() == Some(*i) || describe(p).to_lowercase().contains(&needle)
-                })
+                // A number is an index and only an index ("1" must not match "Vulkan 1.3").
+                match needle.parse::<usize>() {
+                    Ok(index) => candidates.iter().find(|(i, _, _, _)| *i == index),
+                    Err(_) => candidates.iter().find(|(_, _, p, _)| describe(p).to_lowercase().contains(&needle)),
+                }
             }
             None => candidates.iter().min_by_key(|(_, _, p, _)| match p.device_type {
                 vk::PhysicalDeviceType::DISCRETE_GPU => 0,

@@ -205,6 +205,14 @@ impl OffscreenTarget {
                     &[region],
                 )
             };
+            // The copy's writes must be made visible to the host before we read the buffer:
+            // a fence wait alone covers device accesses only.
+            crate::commands::memory_barrier(
+                &self.device,
+                cmd,
+                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+            );
             // Back to the attachment layout, so `render` and a second readback find it there.
             // The copy's read must finish before anything writes the image again.
             self.color.barrier(
@@ -216,8 +224,8 @@ impl OffscreenTarget {
             );
             Ok(())
         })?;
-        // The fence wait in submit_once made the copy visible; gpu-allocator's GpuToCpu memory
-        // on lavapipe and most GPUs is host-coherent, so no invalidate is needed.
+        // The HOST barrier above and the fence wait make the copy visible; gpu-allocator only
+        // uses HOST_COHERENT memory for GpuToCpu, so no vkInvalidateMappedMemoryRanges is needed.
         Ok(staging.read()?.to_vec())
     }
 

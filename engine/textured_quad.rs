@@ -48,17 +48,21 @@ struct Push {
 /// Draws textured quads into an offscreen target: the pipeline, the descriptor set for one
 /// texture and sampler, and the target are made once and reused for every draw.
 pub struct QuadRenderer {
-    // Field order is drop order: target and pipeline before the set they use.
+    // Field order is drop order: target and pipeline before the set, the set before the
+    // sampler and texture it points at (the renderer owns them, so they cannot go first).
     target: OffscreenTarget,
     pipeline: GraphicsPipeline,
     set: DescriptorSet,
     indices: Buffer,
+    _sampler: Sampler,
+    _texture: Image,
     device: Arc<Device>,
 }
 
 impl QuadRenderer {
     /// Prepares to draw `texture` through `sampler` into `width`×`height` RGBA8 UNORM images.
-    pub fn new(device: &Arc<Device>, texture: &Image, sampler: &Sampler, (width, height): (u32, u32)) -> Result<Self> {
+    /// The renderer takes ownership of both, so they live as long as its descriptor set.
+    pub fn new(device: &Arc<Device>, texture: Image, sampler: Sampler, (width, height): (u32, u32)) -> Result<Self> {
         let format = vk::Format::R8G8B8A8_UNORM;
         let set = DescriptorSet::new(
             device,
@@ -96,7 +100,15 @@ impl QuadRenderer {
         )?;
         let indices = Buffer::with_data(device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &INDICES)?;
         let target = OffscreenTarget::new(device, "quad target", width, height, format, false)?;
-        Ok(QuadRenderer { target, pipeline, set, indices, device: device.clone() })
+        Ok(QuadRenderer {
+            target,
+            pipeline,
+            set,
+            indices,
+            _sampler: sampler,
+            _texture: texture,
+            device: device.clone(),
+        })
     }
 
     /// Draws the given quads (each with its own UVs) over a grey background with the UV

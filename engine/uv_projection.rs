@@ -86,8 +86,27 @@ pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut 
     positions.len() - before
 }
 
+/// The fix for large texture-coordinate offsets: drop the integer part **in f64**, then
+/// convert the remaining fraction, a number in [0, 1), to float32.
+///
+/// float32 keeps 24 significant bits, so a UV of 2^16 has only 2^−7 of resolution left; the
+/// fraction keeps all 24 bits below 1. With `REPEAT` addressing the picture is unchanged,
+/// because the sampler only ever uses the fractional part. (−3.75 becomes 0.25.)
+pub fn reduce_offset(offset: f64) -> f32 {
+    (offset - offset.floor()) as f32
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn reduce_offset_keeps_the_fraction() {
+        assert_eq!(super::reduce_offset(65536.0 + 0.25), 0.25);
+        assert_eq!(super::reduce_offset(-3.75), 0.25);
+        assert_eq!(super::reduce_offset(2f64.powi(40) + 0.5), 0.5);
+        // float32 could not even tell 2^40 + 0.5 from 2^40:
+        assert_eq!((2f64.powi(40) + 0.5) as f32, 2f32.powi(40));
+    }
+
     use super::*;
 
     #[test]

@@ -5,9 +5,11 @@
 //!
 //! A texture is an image that we look up while drawing. Its smallest unit is a *texel*, the
 //! screen's is a *pixel*. Every vertex carries a texture coordinate (u, v) in [0, 1]:
-//! u runs left to right across the texture, v top to bottom (Vulkan's convention: v = 0 is
-//! the first row in memory, the top row of a PNG). The rasterizer interpolates (u, v) across
-//! the triangle, and the fragment shader asks the sampler for the texel there.
+//! u runs left to right across the texture, v through its rows: v = 0 is the first row in
+//! memory (in Vulkan and OpenGL alike), which for an image loaded from a PNG is its top row.
+//! The rasterizer interpolates (u, v) across the triangle, and the fragment shader asks the
+//! sampler for the texel there. (The slide's names s, t, r, q: s and t are u and v, r is the
+//! third coordinate of a 3D texture (lesson 04), q a projective divisor, as in `textureProj`.)
 //!
 //! This lesson draws the slide's quad, four vertices with one explicit (u, v) each, and then
 //! applies a 3×3 matrix to the coordinates (the slide: "matrix transforms of texture

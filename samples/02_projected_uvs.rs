@@ -5,6 +5,7 @@
 //!
 //! Instead of storing a (u, v) per vertex, we can project the object onto a simple surface
 //! and use that surface's coordinates: a plane (x, y), a cylinder (φ, z) or a sphere (φ, θ).
+//! (The slide's z is the cylinder's axis; parvo's axis is y, which points up.)
 //! This lesson does it twice:
 //! - **on the CPU** (`parvo::uv_projection`), once per vertex of an icosphere, a mesh with no
 //!   UVs of its own. A cylinder or sphere wraps around, so some triangles straddle the

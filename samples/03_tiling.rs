@@ -18,7 +18,7 @@
 //! ## Output
 //! - `out/03_tiling_wallpaper.png`: a seamless tile and a seamed tile, each repeated 4×4.
 //! - `out/03_tiling_address_modes.png`: UVs from −1 to 2 with REPEAT, MIRRORED_REPEAT,
-//!   CLAMP_TO_EDGE and CLAMP_TO_BORDER (white border).
+//!   CLAMP_TO_EDGE and CLAMP_TO_BORDER (black border).
 //! - `out/03_tiling_precision.png`: columns k = 0, 10, 14, 16 of the offset 2^k + 0.37.
 //!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
 //!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
@@ -37,7 +37,9 @@ use std::sync::Arc;
 use clap::Parser;
 use glam::Mat3;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
+use parvo::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::textured_quad::{quad, QuadRenderer, QuadVertex};
+use parvo::uv_projection::reduce_offset;
 use parvo::{texture, vk, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 03: tiling, address modes, and float precision far from the origin.
@@ -100,7 +102,7 @@ pub fn draw_full(
 ) -> Result<image::RgbaImage> {
     let image = texture::upload_rgba8(device, "lesson 03 texture", tex, vk::Format::R8G8B8A8_UNORM)?;
     let sampler = Sampler::new(device, "lesson 03 sampler", sampler)?;
-    let renderer = QuadRenderer::new(device, &image, &sampler, (size, size))?;
+    let renderer = QuadRenderer::new(device, image, sampler, (size, size))?;
     Ok(renderer.draw(&[quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1)], Mat3::IDENTITY)?.0)
 }
 
@@ -123,16 +125,18 @@ pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage
         vk::SamplerAddressMode::CLAMP_TO_EDGE,
         vk::SamplerAddressMode::CLAMP_TO_BORDER,
     ] {
+        // Black border: the texture's own white corner square stays visible against it.
         let sampler =
-            SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_WHITE, ..SamplerDesc::NEAREST.with_address(mode) };
+            SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST.with_address(mode) };
         panels.push(draw_full(device, &tex, sampler, [-1.0, -1.0], [2.0, 2.0], size)?);
     }
     Ok(grid(&panels.iter().collect::<Vec<_>>(), 4))
 }
 
 /// Target size of the precision scene. Not a power of two on purpose: with 256 pixels the
-/// pixel centres (x + 0.5)/256 are dyadic fractions that float32 stores exactly even far from
-/// the origin, which would hide most of the rounding a real scene suffers.
+/// pixel centres (x + 0.5)/256 are multiples of 1/512, which float32 stores exactly up to
+/// offsets of 2^14 (where its spacing reaches 1/512), hiding most of the rounding a real
+/// scene suffers.
 pub const PRECISION_SIZE: u32 = 250;
 
 /// The fractional offset added to every power of two, so the fixed path is not trivially 0.
@@ -142,9 +146,6 @@ pub const FRACTION: f64 = 0.37;
 /// `size`×`size` target, with `offset` added to u and v.
 pub struct PrecisionScene {
     renderer: QuadRenderer,
-    // Kept alive for the renderer's descriptor set; dropped after it (field order).
-    _sampler: Sampler,
-    _texture: parvo::Image,
 }
 
 impl PrecisionScene {
@@ -152,8 +153,7 @@ impl PrecisionScene {
     pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
         let texture = texture::upload_rgba8(device, "noise tile", &noise_tile(16), vk::Format::R8G8B8A8_UNORM)?;
         let sampler = Sampler::new(device, "repeat", SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT))?;
-        let renderer = QuadRenderer::new(device, &texture, &sampler, (size, size))?;
-        Ok(PrecisionScene { renderer, _sampler: sampler, _texture: texture })
+        Ok(PrecisionScene { renderer: QuadRenderer::new(device, texture, sampler, (size, size))? })
     }
 
     /// Naive: the offset goes into the float32 vertex UVs as it is.
@@ -165,7 +165,7 @@ impl PrecisionScene {
     /// Fixed: in f64, drop the integer part first (REPEAT makes the result identical), then
     /// convert what is left, a number in [0, 1), to float32 with all its bits sub-texel.
     pub fn fixed(&self, offset: f64) -> Result<image::RgbaImage> {
-        let o = (offset - offset.floor()) as f32;
+        let o = reduce_offset(offset);
         self.draw([o, o], [o + 1.0, o + 1.0])
     }
 
@@ -194,35 +194,62 @@ pub fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image
 pub struct PrecisionRow {
     /// The exponent k of the offset 2^k + FRACTION.
     pub k: u32,
-    /// Largest 8-bit error of the naive path against the offset-free image.
-    pub naive: u8,
-    /// Largest 8-bit error of the fixed path against the offset-free image.
-    pub fixed: u8,
+    /// Largest error of the naive path against the exact result, in 8-bit levels.
+    pub naive: f64,
+    /// Largest error of the fixed path against the exact result, in 8-bit levels.
+    pub fixed: f64,
+    /// Largest difference between the fixed path and the offset-free GPU image, in levels.
+    pub fixed_vs_origin: u8,
 }
 
-/// The largest 8-bit error the naive path can show at offset 2^k, for a 16-texel tile and a
-/// device with `sub_texel_bits` (8 on lavapipe).
+/// The largest error, in 8-bit levels against the exact result, that a path whose UVs have
+/// magnitude about 2^k can show, for a 16-texel tile on a device with `sub_texel_bits`.
 ///
 /// float32 spacing at 2^k is 2^(k−23) in u, 16× that in texels. The vertex UV and the
 /// rasterizer's interpolation a0 + ∂a/∂x·x + ∂a/∂y·y round about four times, half a spacing
-/// each: up to 2 spacings. The sampler then rounds the position to 1/2^sub_texel_bits of a
-/// texel, so even a tiny shift can flip one quantum. Neighbouring texels differ by at most 255
-/// levels, and the output rounds once more: 255·(2·spacing + 2^−bits) + 1.
+/// each: up to 2 spacings. The sampler rounds the position to 1/2^bits of a texel: half a step
+/// per axis, one step for both. Neighbouring texels differ by at most 255 levels. The filtered
+/// value may be rounded to 8 bits (lavapipe does) and so is the output: 0.5 + 0.5.
+/// Together: 255·(2·spacing + 2^−bits) + 1. The fixed path's UVs stay below 2, so its bound
+/// is that of k = 0: about 2 levels, all of it the sampler's own rounding.
 pub fn predicted_bound(k: u32, sub_texel_bits: u32) -> f64 {
     let spacing_texels = 2f64.powi(k as i32 - 23) * 16.0;
     255.0 * (2.0 * spacing_texels + 2f64.powi(-(sub_texel_bits as i32))) + 1.0
 }
 
-/// Measures both paths for offsets 2^k + FRACTION, k in `ks`, against the image at FRACTION.
+/// Largest difference, in 8-bit levels, between `img` and the exact bilinear result at the
+/// offset: Vulkan's filtering equations in f64 on the CPU (`parvo::reference_sampler`, no
+/// rounding), at every pixel centre, the coordinate computed in f64 too.
+pub fn error_vs_exact(img: &image::RgbaImage, tile: &image::RgbaImage, offset: f64) -> f64 {
+    let reference = RefImage::from_unorm8(2, [tile.width(), tile.height(), 1], &[tile.as_raw().clone()]);
+    let sampler = ReferenceSampler::new(SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT));
+    let (w, h) = img.dimensions();
+    let (dx, dy) = ([1.0 / f64::from(w), 0.0, 0.0], [0.0, 1.0 / f64::from(h), 0.0]);
+    let mut worst = 0.0f64;
+    for (x, y, p) in img.enumerate_pixels() {
+        let coord = [offset + (f64::from(x) + 0.5) / f64::from(w), offset + (f64::from(y) + 0.5) / f64::from(h), 0.0];
+        let exact = sampler.sample(&reference, coord, dx, dy);
+        for c in 0..3 {
+            worst = worst.max((f64::from(p[c]) - 255.0 * exact[c]).abs());
+        }
+    }
+    worst
+}
+
+/// Measures both paths for offsets 2^k + FRACTION, k in `ks`, against the exact result, and
+/// the fixed path against the GPU image at FRACTION itself.
 pub fn precision_table(scene: &PrecisionScene, ks: &[u32]) -> Result<Vec<PrecisionRow>> {
-    let truth = scene.naive(FRACTION)?;
+    let tile = noise_tile(16);
+    let origin = scene.naive(FRACTION)?;
     ks.iter()
         .map(|&k| {
             let offset = f64::from(1u32 << k) + FRACTION;
+            let (naive, fixed) = (scene.naive(offset)?, scene.fixed(offset)?);
             Ok(PrecisionRow {
                 k,
-                naive: max_abs_diff(&truth, &scene.naive(offset)?),
-                fixed: max_abs_diff(&truth, &scene.fixed(offset)?),
+                naive: error_vs_exact(&naive, &tile, offset),
+                fixed: error_vs_exact(&fixed, &tile, offset),
+                fixed_vs_origin: max_abs_diff(&origin, &fixed),
             })
         })
         .collect()

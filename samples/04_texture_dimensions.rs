@@ -20,7 +20,8 @@
 //! - `out/04_texture_dimensions_xray.png`: the X-ray of the phantom, turned by `--angle`.
 //!
 //! ## Try this
-//! - `--slice 0.6` to cut through the three small tumours near the top of the skull.
+//! - `--slice 0.625` to cut through the two small ellipsoids at z = 0.25 (the default slice
+//!   already shows the three tiny ones near the bottom of the axial view).
 //! - `--angle 90` for a side view; `--steps 16` and watch the X-ray band as it undersamples.
 //! - `--volume 64` and compare the slices: a coarser volume, magnified by the sampler.
 
@@ -65,10 +66,10 @@ struct Ellipsoid {
     phi_deg: f32,
 }
 
-/// The 3D Shepp–Logan phantom with Toft's "modified" densities (higher contrast than the
-/// original), as in Kak & Slaney's table. Coordinates in [−1, 1]³, y up the face, z up the
-/// head. The two ventricles are turned by ±18° about z; the extra 10° tilt some 3D versions
-/// give them is left out.
+/// The 3D Shepp–Logan phantom: Toft's "modified" densities (higher contrast than the
+/// original 2, −0.98, −0.02, ...) on ellipsoids extended to 3D, as in Schabel's `phantom3d`.
+/// Coordinates in [−1, 1]³, y up the face, z up the head. The two ventricles are turned by
+/// ±18° about z; the extra 10° tilt that `phantom3d` gives them is left out.
 const PHANTOM: [Ellipsoid; 10] = [
     Ellipsoid { density: 1.0, axes: [0.69, 0.92, 0.81], centre: [0.0, 0.0, 0.0], phi_deg: 0.0 },
     Ellipsoid { density: -0.8, axes: [0.6624, 0.874, 0.78], centre: [0.0, -0.0184, 0.0], phi_deg: 0.0 },

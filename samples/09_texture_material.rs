@@ -10,7 +10,8 @@
 //! - textures with only **some components**: luminance only, RGB only, alpha only, luminance
 //!   and alpha.
 //!
-//! Vulkan has no luminance or alpha formats and no texture environment. The Vulkan way is a
+//! Vulkan has no luminance formats and no texture environment (and, before
+//! `VK_KHR_maintenance5`'s `A8_UNORM_KHR`, no alpha-only format either). The Vulkan way is a
 //! one- or two-channel format (`R8_UNORM`, `R8G8_UNORM`: a quarter or half the memory of
 //! RGBA8) and an **image-view component swizzle** that says which stored channel each of r,
 //! g, b, a reads: luminance is `(R, R, R, ONE)`, alpha only `(ONE, ONE, ONE, R)`, luminance
@@ -24,7 +25,8 @@
 //!
 //! ## Try this
 //! - `--material 1,0.2,0.2` and see which panels change (replace does not).
-//! - `--light 0,0,1` for a light from the viewer: the lit colour is then almost flat.
+//! - `--light 0,0,1` for a headlight: the centre is brightest and the rim falls to the
+//!   ambient level (diffuse = n·l = n.z there).
 
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -97,7 +99,8 @@ impl Combine {
 pub struct TextureSet {
     /// 64×64 RGBA: colour stripes, alpha falling off in rings.
     pub rgba: image::RgbaImage,
-    /// The same picture's luminance (Rec. 709 weights), one byte per texel.
+    /// The same picture's luma (Rec. 709 weights on the stored, gamma-encoded bytes: Y′, not
+    /// the linear-light luminance Y), one byte per texel.
     pub luminance: Vec<u8>,
     /// Its alpha, one byte per texel.
     pub alpha: Vec<u8>,

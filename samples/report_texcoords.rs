@@ -119,13 +119,15 @@ fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) ->
     let scene = lesson03::PrecisionScene::new(device, lesson03::PRECISION_SIZE)?;
     let rows = lesson03::precision_table(&scene, &(0..=16).collect::<Vec<_>>())?;
     let bits = device.limits().sub_texel_precision_bits;
-    let mut csv = String::from("offset,naive_error,fixed_error,predicted_bound\n");
+    let mut csv = String::from("offset,naive_error,fixed_error,predicted_bound,fixed_vs_origin\n");
     let _ = writeln!(md, "## Texture-coordinate precision (16-texel tile, offset 2^k + 0.37)\n");
-    let _ = writeln!(md, "| k | naive error (levels) | fixed error | predicted bound |\n| --- | --- | --- | --- |");
+    let _ = writeln!(md, "Errors in 8-bit levels against the exact bilinear result (f64 on the CPU).\n");
+    let _ = writeln!(md, "| k | naive error | fixed error | predicted bound (naive) |\n| --- | --- | --- | --- |");
     for r in &rows {
         let bound = lesson03::predicted_bound(r.k, bits);
-        let _ = writeln!(csv, "{},{},{},{bound:.2}", f64::from(1u32 << r.k) + lesson03::FRACTION, r.naive, r.fixed);
-        let _ = writeln!(md, "| {} | {} | {} | {bound:.1} |", r.k, r.naive, r.fixed);
+        let offset = f64::from(1u32 << r.k) + lesson03::FRACTION;
+        let _ = writeln!(csv, "{offset},{:.3},{:.3},{bound:.2},{}", r.naive, r.fixed, r.fixed_vs_origin);
+        let _ = writeln!(md, "| {} | {:.2} | {:.2} | {bound:.1} |", r.k, r.naive, r.fixed);
     }
     write(&dir.join("uv_precision.csv"), &csv)?;
     let series = |label: &str, f: &dyn Fn(&lesson03::PrecisionRow) -> f64| Series {
@@ -138,13 +140,13 @@ fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) ->
         &PlotSpec {
             title: "UV offset 2^k: float32 loses sub-texel bits; reducing in f64 does not",
             x_label: "k (offset = 2^k + 0.37)",
-            y_label: "max error (8-bit levels)",
+            y_label: "max error vs exact result (8-bit levels)",
             log_x: false,
             log_y: false,
         },
         &[
-            series("naive float32", &|r| f64::from(r.naive)),
-            series("reduced in f64", &|r| f64::from(r.fixed)),
+            series("naive float32", &|r| r.naive),
+            series("reduced in f64", &|r| r.fixed),
             series("predicted bound (naive)", &|r| lesson03::predicted_bound(r.k, bits)),
         ],
     )

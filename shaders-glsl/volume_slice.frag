@@ -17,6 +17,8 @@ void main() {
            : push.axis == 1 ? vec3(in_uv.x, push.position, 1.0 - in_uv.y)
            :                  vec3(push.position, in_uv.x, 1.0 - in_uv.y);
     float density = texture(volume, p).r;
-    // A 1D texture is addressed with a single coordinate: the density picks the colour.
-    out_color = vec4(texture(colormap, density).rgb, 1.0);
+    // A 1D texture is addressed with a single coordinate: the density picks the colour. Entry
+    // i's centre is at (i + 0.5) / 256, and density d stands for code 255 d, so the lookup is
+    // (255 d + 0.5) / 256; plain `d` would be up to half an entry off (lesson 01's half-texel).
+    out_color = vec4(texture(colormap, (density * 255.0 + 0.5) / 256.0).rgb, 1.0);
 }

@@ -13,9 +13,11 @@ use parvo::{vk, SamplerDesc};
 /// Screenshots of the lesson's two quad images at a fixed size.
 ///
 /// Threshold: the images are flat-shaded checkers; on one machine lavapipe is byte-identical
-/// run to run, and across CPUs REFERENCES.md reports "a few levels in a few pixels". A mean
-/// FLIP of 0.01 allows that; a UV or orientation mistake moves whole cells and gives a mean
-/// above 0.1. The 99.9th percentile bound catches a wrong corner cell (64×64 pixels = 1.6 %).
+/// run to run, and across CPUs it may differ by a few levels in a few pixels. A mean FLIP of
+/// 0.01 allows that; a UV or orientation mistake moves whole cells and gives a mean far above
+/// it (the upside-down check below measures one). The 99.9th percentile bound catches one
+/// wrong cell: a cell is about 26×26 of the 256×256 pixels, 1 % of the image, far more than the
+/// 0.1 % the percentile leaves out.
 #[test]
 fn screenshots() {
     let device = lavapipe();

@@ -66,7 +66,7 @@ fn address_modes_follow_the_spec() {
     let tex = lesson03::marker_texture();
     // 96 pixels for u in [−1, 2]: 32 pixels per unit, one pixel per texel.
     let draw = |mode| {
-        let s = SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_WHITE, ..SamplerDesc::NEAREST.with_address(mode) };
+        let s = SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST.with_address(mode) };
         lesson03::draw_full(&device, &tex, s, [-1.0, -1.0], [2.0, 2.0], 96).unwrap()
     };
     let texel = |x: u32, y: u32| *tex.get_pixel(x, y);
@@ -91,27 +91,33 @@ fn address_modes_follow_the_spec() {
         assert_eq!(*mirror.get_pixel(px, py), texel(mirror_of(u), mirror_of(v)), "mirror at {px},{py}");
         assert_eq!(*clamp.get_pixel(px, py), texel(clamp_of(u), clamp_of(v)), "clamp at {px},{py}");
         let inside = (0..32).contains(&u) && (0..32).contains(&v);
-        let expected = if inside { texel(u as u32, v as u32) } else { image::Rgba([255, 255, 255, 255]) };
+        let expected = if inside { texel(u as u32, v as u32) } else { image::Rgba([0, 0, 0, 255]) };
         assert_eq!(*border.get_pixel(px, py), expected, "border at {px},{py}");
     }
     assert_clean(&device);
 }
 
-/// The naive float32 path's error grows with the offset and stays inside the predicted bound;
-/// the f64-reduced path stays within 1 LSB everywhere.
+/// Against the exact result (Vulkan's bilinear equations in f64, coordinates in f64), the
+/// naive float32 path's error grows with the offset and stays inside the predicted bound; the
+/// f64-reduced path stays within the bound of an offset-free UV (the sampler's own rounding)
+/// at every offset, and it is identical to the offset-free GPU image.
 #[test]
 fn large_offsets_lose_precision_unless_reduced_in_f64() {
     let device = lavapipe();
     let scene = lesson03::PrecisionScene::new(&device, lesson03::PRECISION_SIZE).unwrap();
+    let bits = device.limits().sub_texel_precision_bits;
     let rows = lesson03::precision_table(&scene, &[0, 4, 10, 13, 14, 15, 16]).unwrap();
     for r in &rows {
-        let bound = lesson03::predicted_bound(r.k, device.limits().sub_texel_precision_bits);
-        assert!(f64::from(r.naive) <= bound, "k={}: naive error {} above the predicted {bound:.1}", r.k, r.naive);
-        assert!(r.fixed <= 1, "k={}: the fixed path is off by {} levels", r.k, r.fixed);
+        let bound = lesson03::predicted_bound(r.k, bits);
+        assert!(r.naive <= bound, "k={}: naive error {:.2} above the predicted {bound:.2}", r.k, r.naive);
+        let fixed_bound = lesson03::predicted_bound(0, bits);
+        assert!(r.fixed <= fixed_bound, "k={}: the fixed path is off by {:.2} (bound {fixed_bound:.2})", r.k, r.fixed);
+        assert_eq!(r.fixed_vs_origin, 0, "k={}: the fixed path changed the picture", r.k);
     }
     let at = |k| rows.iter().find(|r| r.k == k).map(|r| r.naive).unwrap();
-    assert!(at(0) <= 1, "no visible error at 2^0, got {}", at(0));
-    assert!(at(16) >= 16, "at 2^16 float32 keeps 1/8 texel: expected a visible error, got {}", at(16));
-    assert!(at(16) > 2 * at(14) && at(14) > at(10), "the error must grow: {rows:?}");
+    assert!(at(16) >= 16.0, "at 2^16 float32 keeps 1/8 texel: expected a visible error, got {}", at(16));
+    assert!(at(16) > 2.0 * at(14) && at(14) > at(10), "the error must grow: {rows:?}");
+    // The exact reference is not blind: the naive error at 2^16 is far above the fixed one.
+    assert!(at(16) > 8.0 * rows[0].fixed.max(1.0));
     assert_clean(&device);
 }

@@ -37,7 +37,9 @@ fn one_dimensional_lookup_is_exact() {
 }
 
 /// A slice is a 3D lookup with one coordinate fixed: in the middle of the brain the axial
-/// slice shows colormap[51] (density 0.2 · 255), in a ventricle colormap[0].
+/// slice shows exactly colormap[51] (density 0.2 · 255 = 51, looked up at entry 51's centre),
+/// in a ventricle colormap[0]. Exact: inside each region all voxels are equal, so trilinear
+/// interpolation returns the stored code, and the 1D lookup hits a texel centre.
 #[test]
 fn slices_sample_the_volume() {
     let device = lavapipe();
@@ -45,7 +47,7 @@ fn slices_sample_the_volume() {
     let axial = scene.slice(0, 0.5).unwrap();
     let table = lesson04::colormap();
     let entry = |i: usize| [table[4 * i], table[4 * i + 1], table[4 * i + 2], 255];
-    let close = |a: [u8; 4], b: [u8; 4]| a.iter().zip(&b).all(|(x, y)| x.abs_diff(*y) <= 1);
+    let close = |a: [u8; 4], b: [u8; 4]| a == b;
     // Pixel (64, 64) is the centre (x = 0, y = 0): brain.
     assert!(close(axial.get_pixel(64, 64).0, entry(51)), "{:?} vs {:?}", axial.get_pixel(64, 64).0, entry(51));
     // x = 0.22 → pixel 64 + 0.22·64 ≈ 78: the right ventricle.
