@@ -210,14 +210,44 @@ fn area_resample(texels: &[[f64; 4]], extent: [u32; 3], dst: [u32; 3]) -> Vec<[f
     cur
 }
 
+/// The 2:1 case of [`area_resample`] for a 2D level whose width and height both halve
+/// exactly (every level of a power-of-two texture but the last few): each destination texel
+/// is the 2×2 box. It is the same arithmetic, in the same order, as the separable path
+/// (x pass `0.5·a + 0.5·b`, then y pass), so the result is bit-identical, but it reads the
+/// `f32` texels directly instead of copying whole levels to `f64` first: about 10× faster
+/// and no level-sized temporaries (a 4096×2048 colour map would need 256 MB per copy).
+fn halve_2d(texels: &[[f32; 4]], extent: [u32; 3]) -> Option<Vec<[f32; 4]>> {
+    let [w, h, d] = extent;
+    if d != 1 || w % 2 != 0 || h % 2 != 0 {
+        return None;
+    }
+    let (w, h) = (w as usize, h as usize);
+    let mut out = Vec::with_capacity(w / 2 * (h / 2));
+    for y in 0..h / 2 {
+        let (row0, row1) = (&texels[2 * y * w..][..w], &texels[(2 * y + 1) * w..][..w]);
+        for x in 0..w / 2 {
+            let (a, b, c, e) = (row0[2 * x], row0[2 * x + 1], row1[2 * x], row1[2 * x + 1]);
+            out.push(std::array::from_fn(|k| {
+                let top = 0.0 + 0.5 * f64::from(a[k]) + 0.5 * f64::from(b[k]);
+                let bottom = 0.0 + 0.5 * f64::from(c[k]) + 0.5 * f64::from(e[k]);
+                (0.0 + 0.5 * top + 0.5 * bottom) as f32
+            }));
+        }
+    }
+    Some(out)
+}
+
 /// Decodes 8-bit RGBA texels to linear values according to `mode`.
 fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
+    // sRGB decoding through a table of the 256 possible codes: the same values as calling
+    // `srgb_to_linear` per texel, without a `powf` for each of millions of channels.
+    let srgb: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));
     bytes
         .chunks_exact(4)
         .map(|t| match mode {
             FilterMode::Unorm => [t[0], t[1], t[2], t[3]].map(|c| f32::from(c) / 255.0),
             FilterMode::Srgb => {
-                [srgb_to_linear(t[0]), srgb_to_linear(t[1]), srgb_to_linear(t[2]), f32::from(t[3]) / 255.0]
+                [srgb[usize::from(t[0])], srgb[usize::from(t[1])], srgb[usize::from(t[2])], f32::from(t[3]) / 255.0]
             }
             FilterMode::NormalMap => {
                 let n = |c: u8| f32::from(c) / 255.0 * 2.0 - 1.0;
@@ -250,9 +280,11 @@ impl MipChain {
         let mut levels = vec![level0];
         for l in 1..level_count(w, h, d) {
             let prev = &levels[levels.len() - 1];
-            let wide: Vec<[f64; 4]> = prev.texels.iter().map(|t| t.map(f64::from)).collect();
             let dst = level_extent(w, h, d, l);
-            let texels = area_resample(&wide, prev.extent, dst).into_iter().map(|t| t.map(|c| c as f32)).collect();
+            let texels = halve_2d(&prev.texels, prev.extent).unwrap_or_else(|| {
+                let wide: Vec<[f64; 4]> = prev.texels.iter().map(|t| t.map(f64::from)).collect();
+                area_resample(&wide, prev.extent, dst).into_iter().map(|t| t.map(|c| c as f32)).collect()
+            });
             levels.push(MipLevel { extent: dst, texels });
         }
         MipChain { mode, levels }
@@ -389,6 +421,32 @@ mod tests {
     fn slide_chain_has_nine_levels() {
         let sizes: Vec<[u32; 2]> = level_extents(256, 64, 1).iter().map(|e| [e[0], e[1]]).collect();
         assert_eq!(sizes, [[256, 64], [128, 32], [64, 16], [32, 8], [16, 4], [8, 2], [4, 1], [2, 1], [1, 1]]);
+    }
+
+    #[test]
+    fn the_2x2_fast_path_equals_the_general_area_filter_bit_for_bit() {
+        // Awkward values (not multiples of 1/255) so any change of rounding order shows.
+        let (w, h) = (16u32, 6u32);
+        let texels: Vec<[f32; 4]> =
+            (0..w * h).map(|i| std::array::from_fn(|k| ((i * 7 + k as u32 * 13) % 97) as f32 / 97.3 + 1e-3)).collect();
+        let fast = halve_2d(&texels, [w, h, 1]).unwrap_or_default();
+        let wide: Vec<[f64; 4]> = texels.iter().map(|t| t.map(f64::from)).collect();
+        let general: Vec<[f32; 4]> =
+            area_resample(&wide, [w, h, 1], [w / 2, h / 2, 1]).into_iter().map(|t| t.map(|c| c as f32)).collect();
+        assert_eq!(fast.len(), 24);
+        let bits = |v: &[[f32; 4]]| v.iter().flatten().map(|c| c.to_bits()).collect::<Vec<u32>>();
+        assert_eq!(bits(&fast), bits(&general));
+        // Odd sizes and 3D levels take the general path.
+        assert!(halve_2d(&texels[..15 * 6], [15, 6, 1]).is_none());
+        assert!(halve_2d(&texels, [4, 4, 6]).is_none());
+    }
+
+    #[test]
+    fn srgb_table_matches_the_transfer_function() {
+        let bytes: Vec<u8> = (0..=255u8).flat_map(|c| [c, c, c, 255]).collect();
+        for (c, t) in decode(&bytes, FilterMode::Srgb).iter().enumerate() {
+            assert_eq!(t[0].to_bits(), srgb_to_linear(c as u8).to_bits(), "code {c}");
+        }
     }
 
     #[test]
