@@ -19,7 +19,10 @@
 //!   specular highlight on the oceans only (the water mask).
 //!
 //! It also writes the normal map it generated from the height map,
-//! `task6_earth_normal_map.png`, and prints its mean blue.
+//! `task6_earth_normal_map.png`, and prints its mean blue. All three textures get a full mip
+//! chain built on the CPU (`parvo::mip_chain`: sRGB colour averaged in linear light, the
+//! normal map averaged and renormalised, the mask averaged) and are sampled trilinearly, so
+//! the coastlines towards the limb, where one pixel covers many texels, do not alias.
 //!
 //! **Errata.** The slide's encoding formula (R, G, B) = ((x, y, z) − 1) / 2 is wrong; it is
 //! ((x, y, z) + 1) / 2 (see `parvo::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
@@ -33,10 +36,14 @@
 //! * `--sun-lon 150 --sun-lat 20`: light from the east; the relief flips its shading.
 //! * `--exaggeration 1`: true-scale slopes. At this resolution the Earth is very smooth.
 //! * `--lighting-segments 48`: the per-vertex sphere catches up with the per-pixel one.
+//! * `--no-mipmaps --width 300 --height 300`: level 0 only; the coastlines and the relief
+//!   near the limb break into noise (one pixel now covers about three colour texels at the
+//!   centre, and the bilinear filter reads only four of them).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
+use std::time::Instant;
 
 use clap::Parser;
 use glam::{DMat3, DVec3, Mat4, Vec3};
@@ -46,8 +53,8 @@ use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
 use parvo::sphere::{self, SphereMesh, VertexLayout};
 use parvo::tangent_frames::TangentFrame;
 use parvo::{
-    shaders, vk, Binding, Buffer, DescriptorSet, Device, Error, GraphicsDesc, GraphicsPipeline, Image, OffscreenTarget,
-    Result, Sampler, SamplerDesc,
+    shaders, vk, Binding, Buffer, DescriptorSet, Device, Error, FilterMode, GraphicsDesc, GraphicsPipeline, Image,
+    ImageDesc, MipChain, OffscreenTarget, Result, Sampler, SamplerDesc,
 };
 
 /// The Earth textures, next to their provenance (`assets/earth/PROVENANCE.md`).
@@ -108,6 +115,9 @@ pub struct Options {
     /// Strength of the sun's highlight on the oceans (0 = none).
     #[arg(long, default_value_t = 0.35)]
     pub specular: f32,
+    /// Sample the textures' level 0 only (bilinear), as before mipmaps: aliased coastlines.
+    #[arg(long = "no-mipmaps", action = clap::ArgAction::SetFalse)]
+    pub mipmaps: bool,
 }
 
 impl Options {
@@ -183,20 +193,73 @@ impl Globals {
     }
 }
 
-/// The normal map (generated here from the height map) and the Earth textures on the GPU.
+/// The normal map (generated here from the height map) and the Earth textures on the GPU,
+/// each with its full mip chain.
 pub struct EarthTextures {
     /// The tangent-space normal map, as generated.
     pub normal_map: NormalMap,
-    /// The same, encoded to 8 bits: exactly what the GPU samples.
+    /// The same, encoded to 8 bits: exactly what the GPU samples at mip level 0.
     pub normal_map_rgba: image::RgbaImage,
-    normal_map_image: Image,
-    colour: Image,
-    water: Image,
-    sampler: Sampler,
+    /// CPU milliseconds spent building the three mip chains (not counting file decoding).
+    pub mip_ms: f64,
+    /// The normal map on the GPU (`R8G8B8A8_UNORM`, full mip chain).
+    pub normal_map_image: Image,
+    /// The Blue Marble colour (`R8G8B8A8_SRGB`, full mip chain).
+    pub colour: Image,
+    /// The water mask, 1 on the oceans (`R8G8B8A8_UNORM`, full mip chain).
+    pub water: Image,
+    /// Trilinear: what the stage images use.
+    trilinear: Sampler,
+    /// Bilinear on level 0 only: what the accuracy measurement (and `--no-mipmaps`) uses.
+    level0: Sampler,
+}
+
+impl EarthTextures {
+    /// The sampler for `output`: the normals measurement compares with a CPU truth that
+    /// samples level 0 bilinearly, so it must read exactly that; the pictures use trilinear.
+    fn sampler_for(&self, output: Output, mipmaps: bool) -> &Sampler {
+        if output == Output::Normals || !mipmaps {
+            &self.level0
+        } else {
+            &self.trilinear
+        }
+    }
+}
+
+/// Uploads `img` as `format` with its full mip chain, built on the CPU by the exact area
+/// filter (`parvo::mip_chain`) in `mode`: linear light for sRGB colour, average then
+/// renormalise for a normal map, plain averages for masks. Level 0 is uploaded exactly as
+/// given (so the GPU's level 0 is the image the CPU references sample). Returns the image and
+/// the milliseconds the chain took.
+fn upload_mipmapped(
+    device: &Arc<Device>,
+    name: &str,
+    img: &image::RgbaImage,
+    format: vk::Format,
+    mode: FilterMode,
+) -> Result<(Image, f64)> {
+    let start = Instant::now();
+    let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
+    let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut levels: Vec<&[u8]> = vec![img.as_raw()];
+    levels.extend(smaller.iter().map(Vec::as_slice));
+    let desc = ImageDesc {
+        mip_levels: levels.len() as u32,
+        // TRANSFER_SRC too, so the tests can read each level back and compare it with the chain.
+        ..ImageDesc::new_2d(
+            name,
+            img.width(),
+            img.height(),
+            format,
+            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
+        )
+    };
+    Ok((parvo::texture::upload(device, desc, &levels)?, ms))
 }
 
 /// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
-/// the colour texture and the water mask.
+/// the colour texture and the water mask, each with its mip chain.
 pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextures> {
     let assets = Path::new(ASSETS);
     let heights = parvo::texture::load_luma8(&assets.join("earth-topology.png"))?;
@@ -204,26 +267,49 @@ pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextur
     let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
     let normal_map = NormalMap::from_height_map(&heights, &relief)?;
     let normal_map_rgba = normal_map.to_rgba8();
-    // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read.
-    let normal_map_image =
-        parvo::texture::upload_rgba8(device, "earth normal map", &normal_map_rgba, vk::Format::R8G8B8A8_UNORM)?;
+    // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read. Its
+    // mips average the vectors and renormalise them (a plain average would shorten them).
+    let (normal_map_image, ms_n) = upload_mipmapped(
+        device,
+        "earth normal map",
+        &normal_map_rgba,
+        vk::Format::R8G8B8A8_UNORM,
+        FilterMode::NormalMap,
+    )?;
     let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg"))?;
-    // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting.
-    let colour = parvo::texture::upload_rgba8(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB)?;
+    // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting,
+    // and the mips are averaged in linear light too (sRGB codes averaged directly darken
+    // every coastline).
+    let (colour, ms_c) =
+        upload_mipmapped(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb)?;
     let water = parvo::texture::load_rgba8(&assets.join("earth-water.png"))?;
-    let water = parvo::texture::upload_rgba8(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM)?;
-    // Bilinear; u repeats (the date line: texel 0 and texel W−1 are neighbours), v clamps
+    // A mask is linear data: its mips are plain averages, so a coastal texel of a small mip
+    // is partly water, and the highlight fades out instead of flickering.
+    let (water, ms_w) =
+        upload_mipmapped(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM, FilterMode::Unorm)?;
+    // u repeats (the date line: texel 0 and texel W−1 are neighbours; the mesh duplicates the
+    // seam column, so u never jumps inside a triangle and the LOD stays continuous); v clamps
     // (nothing lies beyond the poles in the image).
-    let desc = SamplerDesc {
-        address: [
-            vk::SamplerAddressMode::REPEAT,
-            vk::SamplerAddressMode::CLAMP_TO_EDGE,
-            vk::SamplerAddressMode::CLAMP_TO_EDGE,
-        ],
-        ..SamplerDesc::LINEAR
-    };
-    let sampler = Sampler::new(device, "earth bilinear", desc)?;
-    Ok(EarthTextures { normal_map, normal_map_rgba, normal_map_image, colour, water, sampler })
+    let address =
+        [vk::SamplerAddressMode::REPEAT, vk::SamplerAddressMode::CLAMP_TO_EDGE, vk::SamplerAddressMode::CLAMP_TO_EDGE];
+    // Trilinear: bilinear in the two levels nearest the pixel's footprint, blended. At 800
+    // px one pixel covers about 1.1 colour texels at the centre of the disc (so level 0 is
+    // needed there) and many more towards the limb, where the surface is foreshortened: there,
+    // without mips, the coastlines alias.
+    let trilinear =
+        Sampler::new(device, "earth trilinear", SamplerDesc { address, ..SamplerDesc::LINEAR_MIPMAP_LINEAR })?;
+    // max_lod 0: level 0 only, whatever the footprint.
+    let level0 = Sampler::new(device, "earth bilinear level 0", SamplerDesc { address, ..SamplerDesc::LINEAR })?;
+    Ok(EarthTextures {
+        normal_map,
+        normal_map_rgba,
+        mip_ms: ms_n + ms_c + ms_w,
+        normal_map_image,
+        colour,
+        water,
+        trilinear,
+        level0,
+    })
 }
 
 /// One draw of a sphere mesh with one pipeline: buffers, uniform block, descriptors.
@@ -417,7 +503,8 @@ pub fn render_earth_sphere(
         }
     };
     let name = format!("earth {output:?} {}", frame.name());
-    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &views, Some(&textures.sampler), &globals, format)?;
+    let sampler = textures.sampler_for(output, opts.mipmaps);
+    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &views, Some(sampler), &globals, format)?;
     let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
     let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
     Ok((target, times))
@@ -447,9 +534,9 @@ pub fn render_normals(
 }
 
 /// The truth, on the CPU in f64: for every pixel, the ray through its centre hits the exact
-/// sphere; at that point the normal map is sampled (bilinear, as the GPU does) at the exact
-/// uv and applied in the exact east/north frame, and turned to world space. `None` where the
-/// ray misses.
+/// sphere; at that point the normal map's level 0 is sampled bilinearly (as the GPU's
+/// normals pass does: it reads level 0 only) at the exact uv and applied in the exact
+/// east/north frame, and turned to world space. `None` where the ray misses.
 pub fn reference_normals(opts: &Options, normal_map_rgba: &image::RgbaImage) -> Vec<Option<DVec3>> {
     let model = opts.model();
     per_pixel_hits(opts, |local| {
@@ -604,6 +691,11 @@ fn main() -> ExitCode {
             textures.normal_map.height,
             opts.exaggeration,
             textures.normal_map.mean_blue()
+        );
+        println!(
+            "mip chains of the normal map, colour and water mask built on the CPU in {:.0} ms{}",
+            textures.mip_ms,
+            if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
         );
         lesson::save_png(&out_path(&opts, "task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
         println!("tangent frame: {}", opts.frame.name());

@@ -40,6 +40,106 @@ fn screenshots_of_the_three_stages() {
     assert_clean(&device);
 }
 
+/// Every texture goes up with its whole mip chain, level for level as the CPU built it, and
+/// the normal map's small levels are renormalised (a plain average would shorten them).
+#[test]
+fn earth_textures_are_uploaded_with_full_mip_chains() {
+    use parvo::mip_chain::{self, FilterMode, MipChain};
+    let device = lavapipe();
+    let opts = small(64, 64);
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let assets = std::path::Path::new(task6::ASSETS);
+    let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg")).unwrap();
+    let water = parvo::texture::load_rgba8(&assets.join("earth-water.png")).unwrap();
+    let cases = [
+        (&textures.normal_map_image, &textures.normal_map_rgba, FilterMode::NormalMap, 12),
+        (&textures.colour, &colour, FilterMode::Srgb, 13),
+        (&textures.water, &water, FilterMode::Unorm, 11),
+    ];
+    let read = |image, level| mip_chain::read_level(&device, image, level, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+    for (image, level0, mode, levels) in cases {
+        // 2048×1024: 12 levels; 4096×2048: 13; 1600×800: 11 (floor(log2(1600)) + 1).
+        assert_eq!(image.desc.mip_levels, levels, "{}", image.desc.name);
+        assert_eq!(read(image, 0).unwrap(), level0.as_raw().as_slice(), "{}: level 0", image.desc.name);
+        let chain = MipChain::build(level0.as_raw(), [level0.width(), level0.height(), 1], mode).unwrap();
+        for level in [3, levels - 1] {
+            let got = read(image, level).unwrap();
+            assert_eq!(got, chain.level_bytes(level as usize), "{}: level {level}", image.desc.name);
+        }
+    }
+    // Level 4 of the normal map (128×64, each texel the mean of 16×16): unit vectors to 8-bit
+    // precision. Rounding to the nearest code moves each decoded component by at most 1/255,
+    // so the length by at most √3/255 ≈ 0.0068; an unnormalised average of the steep
+    // mountain texels would be shorter by far more.
+    let level4 = read(&textures.normal_map_image, 4).unwrap();
+    let longest_miss = level4
+        .chunks_exact(4)
+        .map(|t| {
+            let n = glam::Vec3::new(t[0].into(), t[1].into(), t[2].into()) / 255.0 * 2.0 - glam::Vec3::ONE;
+            (n.length() - 1.0).abs()
+        })
+        .fold(0.0f32, f32::max);
+    assert!(
+        longest_miss <= 3f32.sqrt() / 255.0 + 1e-5,
+        "normal map level 4: a texel is {longest_miss} off unit length"
+    );
+    drop(textures);
+    assert_clean(&device);
+}
+
+/// Mipmapping is what removes the aliasing. A pixel's right value is the mean of the light
+/// over its footprint; the reference estimates it with 16 samples per pixel (rendered at 4×
+/// the size from level 0 only, so it owes nothing to the mip chains, each 4×4 block averaged
+/// in linear light). Inside the disc (the hard-edged silhouette is the same problem for both
+/// and is left out) the trilinear picture is clearly closer to it in linear light than the
+/// picture that reads level 0 only.
+///
+/// Measured on lavapipe at 256×256: RMS 0.0119 against 0.0185. A perceptual metric hardly
+/// tells them apart (mean FLIP 0.0272 against 0.0275): trilinear filtering also blurs a
+/// little more than the box, and FLIP counts blur about as it counts aliasing.
+#[test]
+fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
+    use parvo::mip_chain::srgb_to_linear;
+    use parvo::{FilterMode, MipChain};
+    let device = lavapipe();
+    let opts = small(256, 256);
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let render = |o: &task6::Options| task6::render_stage(&device, o, &textures, task6::Output::Earth).unwrap();
+    let mipmapped = render(&opts);
+    let level0_only = render(&task6::Options { mipmaps: false, ..opts.clone() });
+    let big = render(&task6::Options { mipmaps: false, ..small(1024, 1024) });
+    // The exact area filter in linear light: level 2 of the big image's chain is its 4×4 mean.
+    let chain = MipChain::build(big.as_raw(), [1024, 1024, 1], FilterMode::Srgb).unwrap();
+    let supersampled = image::RgbaImage::from_raw(256, 256, chain.level_bytes(2)).unwrap();
+    // The disc less a 3-pixel ring at the silhouette (the camera looks at the Earth's centre).
+    let radius = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), 256.0) - 3.0;
+    let rms = |img: &image::RgbaImage| {
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for (x, y, px) in img.enumerate_pixels() {
+            if (f64::from(x) + 0.5 - 128.0).hypot(f64::from(y) + 0.5 - 128.0) < radius {
+                let want = supersampled.get_pixel(x, y);
+                for c in 0..3 {
+                    sum += f64::from(srgb_to_linear(px[c]) - srgb_to_linear(want[c])).powi(2);
+                    n += 1;
+                }
+            }
+        }
+        assert!(n > 3 * 20_000, "only {n} channels compared");
+        (sum / n as f64).sqrt()
+    };
+    let (with, without) = (rms(&mipmapped), rms(&level0_only));
+    eprintln!(
+        "RMS (linear light) against 16 spp inside the disc: trilinear {with:.5}, level 0 only {without:.5}; mean FLIP {:.4} against {:.4}",
+        common::flip_mean(&supersampled, &mipmapped),
+        common::flip_mean(&supersampled, &level0_only)
+    );
+    // Measured ratio 0.64; 0.75 leaves room for other CPUs' rounding, and aliasing that came
+    // back (a chain not sampled, or a sampler with max_lod 0) gives a ratio of 1.
+    assert!(with < 0.75 * without, "trilinear {with} is not clearly closer than level 0 only {without}");
+    drop(textures);
+    assert_clean(&device);
+}
+
 /// The largest angle between the interpolated vertex normal normalize(P) at a point P of a
 /// flat triangle and the sphere's normal at P's interpolated uv: how far even a perfect frame
 /// built from the interpolated normal can be rotated on this mesh.
