@@ -1,16 +1,21 @@
 //! # Report: normal mapping, speed against error (`make report`)
 //!
 //! Slide part 2, "Normal mapping" [Normal mapping, Модуляция нормалей] and Task #6.
-//! Writes two tables to `out/report/`:
+//! Writes to `out/report/` (copied by hand into `docs/normal_mapping/` for the docs):
 //!
 //! * `tangent_frames.csv`: for each tangent frame, the GPU time of one frame (median of 20
 //!   after 5 warm-up frames) and the angular error of the world-space normal against the
 //!   truth (the normal map applied in the exact east/north frame of the exact sphere,
 //!   computed on the CPU in f64), in a view centred on the slide's singular direction
-//!   (1,1,1)/√3, and the number of NaN pixels.
-//! * `lighting.csv`: per-vertex against per-pixel diffuse lighting at increasing sphere
-//!   tessellation: triangles, GPU time, and the error against the analytic per-pixel answer
-//!   max(0, n·l) on the exact sphere.
+//!   (1,1,1)/√3, and the number of NaN pixels. `tangent_frames_vs_mesh.csv`: the same
+//!   against the truth as the flat triangles sample it, i.e. each frame's own error.
+//! * `tangent_frames_tessellation.csv` and `.png`: the analytic frame's error against the
+//!   triangle count.
+//! * `lighting.csv` and `.png`: per-vertex against per-pixel diffuse lighting at increasing
+//!   sphere tessellation: triangles, GPU time, and the error against the analytic per-pixel
+//!   answer max(0, n·l) on the exact sphere.
+//!
+//! The plots are log-log, with titles, axis labels and legends (`parvo::plot`).
 //!
 //! Validation is off here so the timings measure the driver, not the layer; the tests run
 //! the same code with validation on.
@@ -23,6 +28,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
+use parvo::plot::{write_png, PlotSpec, Series};
 use parvo::sphere::{SphereMesh, VertexLayout};
 use parvo::tangent_frames::TangentFrame;
 use parvo::{vk, Device, DeviceConfig, Error, Result, Validation};
@@ -54,47 +60,6 @@ pub fn accuracy_view() -> task6::Options {
 
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
-/// A log-log plot of `series` (points (x, y), colour) as a PNG, with no text: plotters'
-/// bitmap backend draws labels only with a font library, so the axes are described in
-/// `docs/normal_mapping.md` instead. Mesh lines mark each power of ten.
-fn plot(path: &Path, series: &[(Vec<(f64, f64)>, plotters::style::RGBColor)]) -> Result<()> {
-    use plotters::prelude::*;
-    let fail = |e: &dyn std::fmt::Display| Error::Image { path: path.into(), message: format!("cannot plot: {e}") };
-    let points = series.iter().flat_map(|(s, _)| s.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in points {
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
-    // Whole decades, so each grid line is a power of ten.
-    let (x0, x1) = (10f64.powf(x0.log10().floor()), 10f64.powf(x1.log10().ceil()));
-    let (y0, y1) = (10f64.powf(y0.log10().floor()), 10f64.powf(y1.log10().ceil()));
-    let root = BitMapBackend::new(path, (640, 480)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(20)
-        .x_label_area_size(10)
-        .y_label_area_size(10)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-        .map_err(|e| fail(&e))?;
-    // No configure_mesh(): it draws tick labels, which need a font. A box frames the plot.
-    let frame = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)];
-    chart.draw_series(LineSeries::new(frame, BLACK)).map_err(|e| fail(&e))?;
-    let decades = |a: f64, b: f64| (a.log10().round() as i32..=b.log10().round() as i32).map(|e| 10f64.powi(e));
-    for x in decades(x0, x1) {
-        chart.draw_series(LineSeries::new([(x, y0), (x, y1)], RGBColor(220, 220, 220))).map_err(|e| fail(&e))?;
-    }
-    for y in decades(y0, y1) {
-        chart.draw_series(LineSeries::new([(x0, y), (x1, y)], RGBColor(220, 220, 220))).map_err(|e| fail(&e))?;
-    }
-    for (s, colour) in series {
-        chart.draw_series(LineSeries::new(s.iter().copied(), colour.stroke_width(2))).map_err(|e| fail(&e))?;
-        chart.draw_series(s.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(|e| fail(&e))?;
-    }
-    root.present().map_err(|e| fail(&e))?;
     println!("wrote {}", path.display());
     Ok(())
 }
@@ -160,7 +125,7 @@ fn main() -> ExitCode {
         // The mesh's share falls with the square of the segment count (the flat triangles'
         // distance from the sphere), the frame's does not: the analytic frame at finer meshes.
         let mut conv = String::from("segments,triangles,mean_deg,p95_deg,max_deg\n");
-        let mut conv_points = Vec::new();
+        let (mut conv_mean, mut conv_p95) = (Vec::new(), Vec::new());
         for segments in [opts.earth_segments()?, 128, 256, 512] {
             let mut o = opts.clone();
             o.segments = Some(segments);
@@ -168,11 +133,24 @@ fn main() -> ExitCode {
             let s = task6::compare_normals(&normals, &truth);
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let _ = writeln!(conv, "{segments},{triangles},{:.3},{:.3},{:.3}", s.mean_deg, s.p95_deg, s.max_deg);
-            conv_points.push((f64::from(triangles), s.mean_deg));
+            conv_mean.push((f64::from(triangles), s.mean_deg));
+            conv_p95.push((f64::from(triangles), s.p95_deg));
         }
         write(&dir.join("tangent_frames_tessellation.csv"), &conv)?;
-        // x: triangles, y: mean angular error of the analytic frame against the truth.
-        plot(&dir.join("tangent_frames_tessellation.png"), &[(conv_points, plotters::style::RGBColor(40, 80, 200))])?;
+        write_png(
+            &dir.join("tangent_frames_tessellation.png"),
+            &PlotSpec {
+                title: "Analytic tangent frame against the truth: the mesh's share shrinks",
+                x_label: "log10 triangles of the sphere",
+                y_label: "log10 angular error (degrees)",
+                log_x: true,
+                log_y: true,
+            },
+            &[
+                Series { label: "mean".into(), points: conv_mean, line: true },
+                Series { label: "95th percentile".into(), points: conv_p95, line: true },
+            ],
+        )?;
         print!("{conv}");
         drop(textures);
 
@@ -203,12 +181,18 @@ fn main() -> ExitCode {
             csv.push('\n');
         }
         write(&dir.join("lighting.csv"), &csv)?;
-        // Red: per vertex; blue: per pixel. x: triangles, y: mean |error| (log-log).
-        plot(
+        write_png(
             &dir.join("lighting.png"),
+            &PlotSpec {
+                title: "Diffuse lighting per vertex and per pixel against the exact sphere",
+                x_label: "log10 triangles of the sphere",
+                y_label: "log10 mean |error| (1 = full brightness)",
+                log_x: true,
+                log_y: true,
+            },
             &[
-                (vertex_err, plotters::style::RGBColor(200, 40, 40)),
-                (pixel_err, plotters::style::RGBColor(40, 80, 200)),
+                Series { label: "per vertex (Gouraud)".into(), points: vertex_err, line: true },
+                Series { label: "per pixel (interpolated normal)".into(), points: pixel_err, line: true },
             ],
         )?;
         Ok(())
