@@ -4,6 +4,8 @@
 
 use glam::Vec3;
 
+use crate::error::{Error, Result};
+
 /// Positions (unit length; on a unit sphere also the normals) and triangle indices.
 #[derive(Clone, Debug)]
 pub struct Icosphere {
@@ -14,9 +16,18 @@ pub struct Icosphere {
 }
 
 impl Icosphere {
+    /// The largest subdivision level accepted: 20·4^8 ≈ 1.3 million triangles.
+    pub const MAX_LEVELS: u32 = 8;
+
     /// The icosahedron subdivided `levels` times (each level splits a triangle into four):
-    /// 20·4^levels triangles.
-    pub fn new(levels: u32) -> Self {
+    /// 20·4^levels triangles. Fails above [`Icosphere::MAX_LEVELS`].
+    pub fn new(levels: u32) -> Result<Self> {
+        if levels > Self::MAX_LEVELS {
+            return Err(Error::invalid(
+                "icosphere levels",
+                format!("{levels}: at most {} (20·4^levels triangles)", Self::MAX_LEVELS),
+            ));
+        }
         let t = (1.0 + 5f32.sqrt()) / 2.0;
         #[rustfmt::skip]
         let corners = [
@@ -46,7 +57,7 @@ impl Icosphere {
             }
             indices = next;
         }
-        Icosphere { positions, indices }
+        Ok(Icosphere { positions, indices })
     }
 }
 
@@ -56,7 +67,8 @@ mod tests {
 
     #[test]
     fn counts_and_unit_length() {
-        let s = Icosphere::new(3);
+        let s = Icosphere::new(3).unwrap();
+        assert!(Icosphere::new(Icosphere::MAX_LEVELS + 1).is_err());
         assert_eq!(s.indices.len() / 3, 20 * 64);
         // V = 10·4^n + 2 for a subdivided icosahedron.
         assert_eq!(s.positions.len(), 10 * 64 + 2);

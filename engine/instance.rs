@@ -75,18 +75,38 @@ impl Instance {
             Validation::Required if have_layer => true,
             Validation::Required => return Err(Error::NoValidationLayer),
         };
-        // SAFETY: plain query.
-        let exts = unsafe { entry.enumerate_instance_extension_properties(None) }
+        // Instance extensions come from the loader and drivers, and also from layers: the
+        // validation layer provides VK_EXT_validation_features (and debug_utils).
+        // SAFETY: plain queries.
+        let mut exts = unsafe { entry.enumerate_instance_extension_properties(None) }
             .vk("vkEnumerateInstanceExtensionProperties")?;
-        let have_debug_utils =
-            exts.iter().any(|e| e.extension_name_as_c_str().ok() == Some(ash::ext::debug_utils::NAME));
+        if validation_on {
+            // SAFETY: as above, for the layer we are about to enable.
+            exts.extend(
+                unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
+                    .vk("vkEnumerateInstanceExtensionProperties(validation layer)")?,
+            );
+        }
+        let has = |name: &CStr| exts.iter().any(|e| e.extension_name_as_c_str().ok() == Some(name));
+        let have_debug_utils = has(ash::ext::debug_utils::NAME);
+        let have_features = validation_on && has(ash::ext::validation_features::NAME);
+        if validation_on && !have_debug_utils && validation.from_env() == Validation::Required {
+            // Without a messenger nothing would be counted, and "zero errors" would mean nothing.
+            return Err(Error::NoValidationLayer);
+        }
 
         let app = vk::ApplicationInfo::default()
             .application_name(c"parvo")
             .engine_name(c"parvo")
             .api_version(vk::API_VERSION_1_3);
         let layer_names = if validation_on { vec![VALIDATION_LAYER.as_ptr()] } else { Vec::new() };
-        let ext_names = if have_debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { Vec::new() };
+        let mut ext_names = Vec::new();
+        if have_debug_utils {
+            ext_names.push(ash::ext::debug_utils::NAME.as_ptr());
+        }
+        if have_features {
+            ext_names.push(ash::ext::validation_features::NAME.as_ptr());
+        }
 
         let counters = Arc::new(ValidationCounters::default());
         let messenger_info = || {
@@ -114,7 +134,7 @@ impl Instance {
             .application_info(&app)
             .enabled_layer_names(&layer_names)
             .enabled_extension_names(&ext_names);
-        if validation_on {
+        if have_features {
             info = info.push_next(&mut features);
         }
         if validation_on && have_debug_utils {

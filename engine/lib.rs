@@ -24,6 +24,7 @@ pub mod image;
 pub mod image_view;
 pub mod instance;
 pub mod lesson;
+pub mod lod_check;
 pub mod metrics;
 pub mod mip_chain;
 pub mod normal_map;

@@ -8,6 +8,7 @@
 
 use glam::{Vec2, Vec3};
 
+use crate::error::{Error, Result};
 use crate::sphere::dir_to_uv;
 
 /// The three projections of the slide.
@@ -63,7 +64,30 @@ pub fn project_all(positions: &[Vec3], projection: Projection) -> Vec<Vec2> {
 /// u < 0.5 are replaced by **duplicates** with u + 1 (same position; with REPEAT addressing
 /// u = 1.02 reads the same texel as 0.02). Duplicates are shared between triangles. Returns
 /// the number of vertices added.
-pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut [u32]) -> usize {
+///
+/// What duplication cannot fix: a triangle that *contains* a pole has vertices all around it,
+/// so its u values span more than half the texture even after the split (the usual remedy is
+/// a vertex at the pole duplicated per triangle, with u the mean of the other two, as
+/// [`crate::sphere`] builds its poles). Fails if the arrays' lengths disagree or an index is
+/// out of range.
+pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut [u32]) -> Result<usize> {
+    if positions.len() != uvs.len() || indices.len() % 3 != 0 {
+        return Err(Error::invalid(
+            "mesh for split_seam",
+            format!(
+                "{} positions, {} uvs, {} indices (need equal lengths and whole triangles)",
+                positions.len(),
+                uvs.len(),
+                indices.len()
+            ),
+        ));
+    }
+    if let Some(bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+        return Err(Error::invalid(
+            "mesh for split_seam",
+            format!("index {bad} out of range for {} vertices", positions.len()),
+        ));
+    }
     let before = positions.len();
     let mut duplicate_of: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
     for tri in indices.chunks_exact_mut(3) {
@@ -83,7 +107,7 @@ pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut 
             }
         }
     }
-    positions.len() - before
+    Ok(positions.len() - before)
 }
 
 /// The fix for large texture-coordinate offsets: drop the integer part **in f64**, then
@@ -143,7 +167,7 @@ mod tests {
             Vec2::new(0.45, 0.6),
         ];
         let mut idx = vec![0, 1, 2, 1, 3, 4];
-        assert_eq!(split_seam(&mut pos, &mut uv, &mut idx), 1);
+        assert_eq!(split_seam(&mut pos, &mut uv, &mut idx).unwrap(), 1);
         assert_eq!(idx, vec![0, 5, 2, 1, 3, 4]);
         assert!((uv[5].x - 1.05).abs() < 1e-6);
         for tri in idx.chunks(3) {
@@ -151,5 +175,8 @@ mod tests {
             let span = us.iter().cloned().fold(f32::MIN, f32::max) - us.iter().cloned().fold(f32::MAX, f32::min);
             assert!(span < 0.5);
         }
+        // Bad input is an error, not a panic.
+        assert!(split_seam(&mut pos, &mut uv, &mut vec![0, 1, 99]).is_err());
+        assert!(split_seam(&mut vec![Vec3::ZERO], &mut uv, &mut idx).is_err());
     }
 }

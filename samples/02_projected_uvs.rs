@@ -141,7 +141,8 @@ struct Push {
     light: [f32; 4],
 }
 
-/// The light direction (world = object space: the spheres are not rotated): upper left, front.
+/// The light direction (world = object space: the spheres are not rotated): upper left, in
+/// front of the default view.
 const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
 
 impl ProjectionScene {
@@ -151,13 +152,14 @@ impl ProjectionScene {
         let grid = grid_texture();
         let chain = MipChain::build(grid.as_raw(), [256, 256, 1], FilterMode::Unorm)?;
         let levels = chain.to_bytes();
+        let levels_n = chain.levels.len() as u32; // 9 for 256×256: 256, 128, ..., 1
         let desc = |name: &str| ImageDesc {
-            mip_levels: 9,
+            mip_levels: levels_n,
             ..ImageDesc::new_2d(name, 256, 256, unorm, vk::ImageUsageFlags::SAMPLED)
         };
         let grid_image =
             texture::upload(device, desc("uv grid"), &levels.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
-        let coded: Vec<Vec<u8>> = (0..9u32)
+        let coded: Vec<Vec<u8>> = (0..levels_n)
             .map(|l| {
                 let side = (256 >> l) as usize;
                 let [r, g, b] = LEVEL_COLOURS[l as usize];
@@ -190,8 +192,11 @@ impl ProjectionScene {
             &[Binding::Texture { view: level_image.view, sampler: nearest.raw, stages: frag }],
         )?;
 
-        let pos_uv_bindings =
-            [vk::VertexInputBindingDescription { binding: 0, stride: 20, input_rate: vk::VertexInputRate::VERTEX }];
+        let pos_uv_bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<[f32; 5]>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
         let pos_uv = [
             vk::VertexInputAttributeDescription {
                 location: 0,
@@ -222,8 +227,11 @@ impl ProjectionScene {
             },
         )?;
         // The per-pixel path reads only the position: no uv attribute at all.
-        let pos_bindings =
-            [vk::VertexInputBindingDescription { binding: 0, stride: 12, input_rate: vk::VertexInputRate::VERTEX }];
+        let pos_bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<[f32; 3]>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
         let pos = [pos_uv[0]];
         let per_pixel = PerPixel::ALL
             .iter()
@@ -252,7 +260,10 @@ impl ProjectionScene {
     }
 
     fn push(camera: &Camera, lit: bool) -> Push {
-        let l = Vec3::from(LIGHT).normalize();
+        // The light comes from the camera's side of the sphere (upper left of the view), so
+        // the back views of the seam are lit too.
+        let l = Vec3::from(LIGHT);
+        let l = if camera.eye.z < 0.0 { Vec3::new(-l.x, l.y, -l.z) } else { l }.normalize();
         Push {
             clip_from_object: camera.view_proj().to_cols_array_2d(),
             light: [l.x, l.y, l.z, if lit { 1.0 } else { 0.0 }],
@@ -264,23 +275,24 @@ impl ProjectionScene {
         Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y: 0.75, aspect: w as f32 / h as f32, near: 0.1, far: 10.0 }
     }
 
-    /// The camera of the per-pixel views: behind the sphere (−z), where the seam is. The
-    /// small x offset keeps the seam off a 2×2-quad boundary: the GPU takes derivatives per
-    /// quad, so a seam that falls exactly between quads would hide the problem.
+    /// The camera of the per-pixel views: behind the sphere (−z), where the seam is, rolled
+    /// by 12°. The GPU takes derivatives per 2×2 pixel quad, so a seam that runs exactly along
+    /// a quad boundary hides the problem; slanted, it crosses quads at every size.
     pub fn seam_camera(&self) -> Camera {
-        self.camera(Vec3::new(0.021, 1.0, -2.8))
+        let roll = 12f32.to_radians();
+        Camera { up: Vec3::new(roll.sin(), roll.cos(), 0.0), ..self.camera(Vec3::new(0.0, 1.0, -2.8)) }
     }
 
     /// An icosphere whose UVs come from `projection` on the CPU; seam vertices duplicated
     /// unless `split` is false. Seen from the front and above (the north pole shows).
     pub fn draw_cpu(&self, projection: Projection, split: bool) -> Result<image::RgbaImage> {
-        let sphere = Icosphere::new(4);
+        let sphere = Icosphere::new(4)?;
         let mut positions = sphere.positions.clone();
         let mut indices = sphere.indices.clone();
         let mut uvs: Vec<Vec2> = project_all(&positions, projection);
         // A plane does not wrap around, so it has no seam to split.
         if split && !matches!(projection, Projection::Planar { .. }) {
-            split_seam(&mut positions, &mut uvs, &mut indices);
+            split_seam(&mut positions, &mut uvs, &mut indices)?;
         }
         let vertices: Vec<f32> = positions.iter().zip(&uvs).flat_map(|(p, t)| [p.x, p.y, p.z, t.x, t.y]).collect();
         let vb = Buffer::with_data(&self.device, "icosphere vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &vertices)?;
@@ -299,7 +311,7 @@ impl ProjectionScene {
     /// `level_coded` the texture shows which mip level each pixel read, unlit. Returns the
     /// image and the GPU milliseconds of the pass.
     pub fn draw_per_pixel(&self, variant: PerPixel, level_coded: bool) -> Result<(image::RgbaImage, f64)> {
-        let sphere = Icosphere::new(4);
+        let sphere = Icosphere::new(4)?;
         let positions: Vec<f32> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
         let vb =
             Buffer::with_data(&self.device, "icosphere positions", vk::BufferUsageFlags::VERTEX_BUFFER, &positions)?;
@@ -317,68 +329,6 @@ impl ProjectionScene {
         })?;
         Ok((self.target.read_rgba8()?, ms))
     }
-}
-
-/// Which pixels of a `width`×`height` per-pixel view lie on the seam: a CPU ray cast finds
-/// the sphere point under each pixel centre, and a pixel is on the seam if u wraps (jumps by
-/// more than half) between it and a neighbour up to two pixels away.
-pub fn seam_mask(camera: &Camera, width: u32, height: u32) -> Vec<bool> {
-    let u_at = |x: i64, y: i64| -> Option<f64> {
-        let (o, d) = camera.pixel_ray(x as f64 + 0.5, y as f64 + 0.5, width, height);
-        parvo::sphere::ray_unit_sphere(o, d).map(|p| parvo::sphere::dir_to_uv(p).0)
-    };
-    let us: Vec<Option<f64>> = (0..i64::from(height))
-        .flat_map(|y| (0..i64::from(width)).map(move |x| (x, y)))
-        .map(|(x, y)| u_at(x, y))
-        .collect();
-    let at = |x: i64, y: i64| {
-        { (0..i64::from(width)).contains(&x) && (0..i64::from(height)).contains(&y) }
-            .then(|| us[(y * i64::from(width) + x) as usize])
-            .flatten()
-    };
-    (0..i64::from(height))
-        .flat_map(|y| (0..i64::from(width)).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let Some(u) = at(x, y) else { return false };
-            (-2..=2).any(|dy| (-2..=2).any(|dx| at(x + dx, y + dy).is_some_and(|n| (n - u).abs() > 0.5)))
-        })
-        .collect()
-}
-
-/// Counts seam pixels of a level-coded image that read a mip level more than one above the
-/// median of their neighbours: the seam line's signature. The neighbours are the 16 pixels
-/// two steps away (the ring around the 3×3 block): the line is up to two pixels wide (both
-/// pixels of a 2×2 quad get the quad's derivative), so nearer neighbours can be on it too.
-/// Pixels within two pixels of the silhouette are not counted.
-pub fn wrong_lod_pixels(img: &image::RgbaImage, seam: &[bool]) -> usize {
-    let (w, h) = img.dimensions();
-    let on_sphere = |x: u32, y: u32| img.get_pixel(x, y)[3] == 255;
-    let mut count = 0;
-    let ring: Vec<(i32, i32)> = (-2..=2)
-        .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))
-        .filter(|&(dx, dy)| dx * dx == 4 || dy * dy == 4)
-        .collect();
-    for y in 2..h - 2 {
-        for x in 2..w - 2 {
-            if !seam[(y * w + x) as usize] || !on_sphere(x, y) {
-                continue;
-            }
-            let mut n: Vec<u32> = Vec::with_capacity(16);
-            for &(dx, dy) in &ring {
-                let (nx, ny) = ((x as i32 + dx) as u32, (y as i32 + dy) as u32);
-                if on_sphere(nx, ny) {
-                    n.push(level_of(*img.get_pixel(nx, ny)));
-                }
-            }
-            n.sort_unstable();
-            // Only pixels whose whole ring is on the sphere: at the silhouette the level rises
-            // steeply for a real reason (the surface turns away), and a partial ring is biased.
-            if n.len() == ring.len() && level_of(*img.get_pixel(x, y)) > n[n.len() / 2] + 1 {
-                count += 1;
-            }
-        }
-    }
-    count
 }
 
 /// The three CPU projections side by side.
@@ -411,10 +361,10 @@ fn run(args: Args) -> Result<()> {
     save_png(&args.common.out.join("02_projected_uvs.png"), &projections_picture(&scene, !args.no_seam_split)?)?;
     save_png(&args.common.out.join("02_projected_uvs_seam.png"), &seam_picture(&scene)?)?;
     let (w, h) = (args.size, args.size);
-    let seam = seam_mask(&scene.seam_camera(), w, h);
+    let seam = parvo::lod_check::seam_mask(&scene.seam_camera(), w, h);
     for v in PerPixel::ALL {
         let (img, ms) = scene.draw_per_pixel(v, true)?;
-        let wrong = wrong_lod_pixels(&img, &seam);
+        let wrong = parvo::lod_check::wrong_lod_pixels(&img, &seam, level_of);
         println!("{v:?}: {wrong} seam pixels read a mip level more than one above their neighbours ({ms:.3} GPU ms)");
     }
     lesson::finish(&device)

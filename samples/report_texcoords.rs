@@ -153,7 +153,8 @@ fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) ->
 }
 
 fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut String) -> Result<()> {
-    use lesson02::{seam_mask, wrong_lod_pixels, PerPixel, ProjectionScene};
+    use lesson02::{level_of, PerPixel, ProjectionScene};
+    use parvo::lod_check::{seam_mask, wrong_lod_pixels};
     let size = 512;
     let scene = ProjectionScene::new(device, size)?;
     let mask = seam_mask(&scene.seam_camera(), size, size);
@@ -167,7 +168,7 @@ fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut Strin
     for v in PerPixel::ALL {
         eprintln!("seam: {v:?} ...");
         let ms = time(frames, || Ok(scene.draw_per_pixel(v, false)?.1))?;
-        let wrong = wrong_lod_pixels(&scene.draw_per_pixel(v, true)?.0, &mask);
+        let wrong = wrong_lod_pixels(&scene.draw_per_pixel(v, true)?.0, &mask, level_of);
         let _ = writeln!(csv, "{v:?},{ms:.4},{wrong}");
         let _ = writeln!(md, "| {v:?} | {ms:.3} | {wrong} |");
         points.push(Series { label: format!("{v:?}"), points: vec![(ms, wrong as f64)], line: false });

@@ -91,3 +91,26 @@ fn float_readback_returns_the_clear_colour() {
     assert!(data.chunks(4).all(|p| p == [0.125, -2.5, 1e6, 1.0]));
     assert_clean(&device);
 }
+
+/// Synchronization validation is really on: two writes to one buffer with no barrier between
+/// them are a write-after-write hazard, which only synchronization validation reports.
+#[test]
+fn synchronization_validation_reports_a_missing_barrier() {
+    let device = lavapipe();
+    let buffer =
+        parvo::Buffer::new(&device, "hazard", 256, vk::BufferUsageFlags::TRANSFER_DST, parvo::MemoryLocation::GpuOnly)
+            .unwrap();
+    device
+        .submit_once("two fills, no barrier", |cmd| {
+            // SAFETY: a deliberate synchronization mistake on a live buffer; both fills are
+            // valid commands on their own, only their ordering is missing.
+            unsafe {
+                device.raw.cmd_fill_buffer(cmd, buffer.raw, 0, 256, 1);
+                device.raw.cmd_fill_buffer(cmd, buffer.raw, 0, 256, 2);
+            }
+            Ok(())
+        })
+        .unwrap();
+    let (errors, _) = device.instance.validation_counts();
+    assert!(errors >= 1, "synchronization validation did not report the write-after-write hazard");
+}

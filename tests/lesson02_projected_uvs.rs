@@ -8,8 +8,9 @@ mod lesson02;
 
 use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
 use glam::Vec2;
-use lesson02::{seam_mask, wrong_lod_pixels, PerPixel, ProjectionScene};
+use lesson02::{level_of, PerPixel, ProjectionScene};
 use parvo::icosphere::Icosphere;
+use parvo::lod_check::{seam_mask, wrong_lod_pixels};
 use parvo::uv_projection::{project_all, split_seam, Projection};
 
 fn spans(uvs: &[Vec2], indices: &[u32]) -> Vec<f32> {
@@ -28,12 +29,12 @@ fn spans(uvs: &[Vec2], indices: &[u32]) -> Vec<f32> {
 /// problem), and only a few vertices were added.
 #[test]
 fn cpu_seam_split_removes_every_straddling_triangle() {
-    let sphere = Icosphere::new(4);
+    let sphere = Icosphere::new(4).unwrap();
     let (mut pos, mut idx) = (sphere.positions.clone(), sphere.indices.clone());
     let mut uvs = project_all(&pos, Projection::Spherical);
     let straddling = spans(&uvs, &idx).iter().filter(|&&s| s > 0.5).count();
     assert!(straddling > 10, "only {straddling} triangles straddle the seam?");
-    let added = split_seam(&mut pos, &mut uvs, &mut idx);
+    let added = split_seam(&mut pos, &mut uvs, &mut idx).unwrap();
     assert!(added > 0 && added < pos.len() / 10, "{added} vertices added");
     let contains_pole = |t: &[u32]| {
         // The y axis passes through the triangle if its xz projection contains the origin.
@@ -55,7 +56,7 @@ fn per_pixel_seam_line_and_its_fixes() {
     let scene = ProjectionScene::new(&device, 256).unwrap();
     let seam = seam_mask(&scene.seam_camera(), 256, 256);
     assert!(seam.iter().filter(|&&s| s).count() > 500, "the seam must be in view");
-    let count = |v| wrong_lod_pixels(&scene.draw_per_pixel(v, true).unwrap().0, &seam);
+    let count = |v| wrong_lod_pixels(&scene.draw_per_pixel(v, true).unwrap().0, &seam, level_of);
     let naive = count(PerPixel::Naive);
     // The sphere is about 230 pixels tall here; the line is one to two pixels wide.
     assert!(naive > 150, "the naive line has only {naive} pixels");
