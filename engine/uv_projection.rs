@@ -176,7 +176,7 @@ mod tests {
             assert!(span < 0.5);
         }
         // Bad input is an error, not a panic.
-        assert!(split_seam(&mut pos, &mut uv, &mut vec![0, 1, 99]).is_err());
+        assert!(split_seam(&mut pos, &mut uv, &mut [0, 1, 99]).is_err());
         assert!(split_seam(&mut vec![Vec3::ZERO], &mut uv, &mut idx).is_err());
     }
 }
