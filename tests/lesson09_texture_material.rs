@@ -53,3 +53,42 @@ fn screenshot() {
     check_screenshot("09_texture_material", &img, Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) });
     assert_clean(&device);
 }
+
+/// The lit path too: inside the sphere each pixel is the formula applied to the texel and to
+/// the material lit by ambient 0.15 + 0.85·max(n·l, 0) with n = (x, y, √(1 − x² − y²));
+/// outside it the shader writes transparent black. Within 1 LSB for every mode.
+#[test]
+fn lit_sphere_matches_the_cpu_lighting() {
+    let device = lavapipe();
+    let textures = TextureSet::new();
+    let scene = CombineScene::new(&device, &textures, 64).unwrap();
+    let material = [0.9, 0.85, 0.7, 1.0];
+    let light = glam::Vec3::new(-0.5, 0.6, 0.6);
+    let l = light.normalize();
+    for mode in Combine::ALL {
+        let push = Push::new(mode, material, light.to_array(), false);
+        let img = scene.draw(mode, &push).unwrap();
+        let mut worst = 0u8;
+        for (x, y, p) in img.enumerate_pixels() {
+            let (px, py) = ((x as f32 + 0.5) / 64.0 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / 64.0 * 2.0);
+            let r2 = px * px + py * py;
+            // Pixels right at the rim may fall either side of r² = 1 in float: skip a thin band.
+            if (r2 - 1.0).abs() < 0.05 {
+                continue;
+            }
+            let expected = if r2 > 1.0 {
+                [0.0; 4]
+            } else {
+                let n = glam::Vec3::new(px, py, (1.0 - r2).sqrt());
+                let shade = 0.15 + 0.85 * n.dot(l).max(0.0);
+                let lit = [material[0] * shade, material[1] * shade, material[2] * shade, material[3]];
+                combine(mode, lit, push.constant, textures.texel(mode, x, y))
+            };
+            for c in 0..4 {
+                worst = worst.max(((expected[c].clamp(0.0, 1.0) * 255.0).round() as u8).abs_diff(p[c]));
+            }
+        }
+        assert!(worst <= 1, "{mode:?}: lit sphere {worst} LSB from the CPU");
+    }
+    assert_clean(&device);
+}
