@@ -12,7 +12,9 @@
 //!   **seam** where u jumps from 1 back to 0; interpolating 0.98 → 0.02 squeezes the whole
 //!   texture into that triangle. The fix is to duplicate the straddling vertices with u + 1.
 //!   At the **poles** every u meets in one point: a triangle around the pole cannot be given
-//!   sensible UVs (a UV sphere puts one vertex per segment at the pole for this reason).
+//!   sensible UVs. The usual remedy is a pole vertex duplicated per triangle, with u the
+//!   mean of the triangle's other two vertices; the UV sphere of Task #6 (`parvo::sphere`)
+//!   is built that way, one pole vertex per segment.
 //! - **per pixel**, in the fragment shader, from the interpolated position. Now there is no
 //!   triangle to fix, but a new problem: the GPU picks the mip level from the change of (u, v)
 //!   across a 2×2 pixel quad, and across the seam u changes by almost 1, so those pixels
