@@ -5,9 +5,11 @@
 //!
 //! A texture is an image that we look up while drawing. Its smallest unit is a *texel*, the
 //! screen's is a *pixel*. Every vertex carries a texture coordinate (u, v) in [0, 1]:
-//! u runs left to right across the texture, v top to bottom (Vulkan's convention: v = 0 is
-//! the first row in memory, the top row of a PNG). The rasterizer interpolates (u, v) across
-//! the triangle, and the fragment shader asks the sampler for the texel there.
+//! u runs left to right across the texture, v through its rows: v = 0 is the first row in
+//! memory (in Vulkan and OpenGL alike), which for an image loaded from a PNG is its top row.
+//! The rasterizer interpolates (u, v) across the triangle, and the fragment shader asks the
+//! sampler for the texel there. (The slide's names s, t, r, q: s and t are u and v, r is the
+//! third coordinate of a 3D texture (lesson 04), q a projective divisor, as in `textureProj`.)
 //!
 //! This lesson draws the slide's quad, four vertices with one explicit (u, v) each, and then
 //! applies a 3×3 matrix to the coordinates (the slide: "matrix transforms of texture
@@ -184,15 +186,7 @@ pub fn orientation_texture() -> image::RgbaImage {
 
 /// A `width`×`height` texture of pseudo-random texels: any half-texel shift changes it.
 pub fn noise_texture(width: u32, height: u32) -> image::RgbaImage {
-    image::RgbaImage::from_fn(width, height, |x, y| {
-        // A small integer hash (xorshift-multiply); deterministic on every machine.
-        let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ 0xC2B2_AE3D;
-        h ^= h >> 15;
-        h = h.wrapping_mul(0x2C1B_3C6D);
-        h ^= h >> 12;
-        let [a, b, c, _] = h.to_le_bytes();
-        image::Rgba([a, b, c, 255])
-    })
+    lesson::noise_texture(width, height, 0xC2B2_AE3D)
 }
 
 /// The 1:1 case: a W×H texture on a W×H target, the quad filling the target exactly.

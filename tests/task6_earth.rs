@@ -1,0 +1,275 @@
+//! Task #6: screenshots of the three stages, the accuracy of each tangent frame against the
+//! truth, and per-vertex against per-pixel lighting.
+
+mod common;
+
+#[allow(dead_code)]
+#[path = "../samples/task6_earth.rs"]
+mod task6;
+
+use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
+use glam::DVec3;
+use parvo::normal_map::uv_to_lat_lon;
+use parvo::sphere::{self, SphereMesh, VertexLayout};
+use parvo::tangent_frames::TangentFrame;
+use parvo::vk;
+
+/// Smooth shading and photographs: identical run to run on one machine. A mean FLIP of 0.02
+/// leaves room for other CPUs' rounding in a few pixels; a wrong frame (relief lit from
+/// another side) or a missing texture moves whole regions (mean > 0.05).
+const T: Thresholds = Thresholds { mean: 0.02, percentile: Some((0.999, 0.5)) };
+
+fn small(width: u32, height: u32) -> task6::Options {
+    let mut opts = task6::Options::defaults();
+    opts.width = width;
+    opts.height = height;
+    opts
+}
+
+#[test]
+fn screenshots_of_the_three_stages() {
+    let device = lavapipe();
+    let opts = small(256, 256);
+    check_screenshot("task6_earth_a_lighting", &task6::render_stage_a(&device, &opts).unwrap(), T);
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let b = task6::render_stage(&device, &opts, &textures, task6::Output::Relief).unwrap();
+    check_screenshot("task6_earth_b_normal_map", &b, T);
+    let c = task6::render_stage(&device, &opts, &textures, task6::Output::Earth).unwrap();
+    check_screenshot("task6_earth_c_earth", &c, T);
+    drop(textures);
+    assert_clean(&device);
+}
+
+/// Every texture goes up with its whole mip chain, level for level as the CPU built it, and
+/// the normal map's small levels are renormalised (a plain average would shorten them).
+#[test]
+fn earth_textures_are_uploaded_with_full_mip_chains() {
+    use parvo::mip_chain::{self, FilterMode, MipChain};
+    let device = lavapipe();
+    let opts = small(64, 64);
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let assets = std::path::Path::new(task6::ASSETS);
+    let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg")).unwrap();
+    let water = parvo::texture::load_rgba8(&assets.join("earth-water.png")).unwrap();
+    let cases = [
+        (&textures.normal_map_image, &textures.normal_map_rgba, FilterMode::NormalMap, 12),
+        (&textures.colour, &colour, FilterMode::Srgb, 13),
+        (&textures.water, &water, FilterMode::Unorm, 11),
+    ];
+    let read = |image, level| mip_chain::read_level(&device, image, level, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+    for (image, level0, mode, levels) in cases {
+        // 2048×1024: 12 levels; 4096×2048: 13; 1600×800: 11 (floor(log2(1600)) + 1).
+        assert_eq!(image.desc.mip_levels, levels, "{}", image.desc.name);
+        assert_eq!(read(image, 0).unwrap(), level0.as_raw().as_slice(), "{}: level 0", image.desc.name);
+        let chain = MipChain::build(level0.as_raw(), [level0.width(), level0.height(), 1], mode).unwrap();
+        for level in [3, levels - 1] {
+            let got = read(image, level).unwrap();
+            assert_eq!(got, chain.level_bytes(level as usize), "{}: level {level}", image.desc.name);
+        }
+    }
+    // Level 4 of the normal map (128×64, each texel the mean of 16×16): unit vectors to 8-bit
+    // precision. Rounding to the nearest code moves each decoded component by at most 1/255,
+    // so the length by at most √3/255 ≈ 0.0068; an unnormalised average of the steep
+    // mountain texels would be shorter by far more.
+    let level4 = read(&textures.normal_map_image, 4).unwrap();
+    let longest_miss = level4
+        .chunks_exact(4)
+        .map(|t| {
+            let n = glam::Vec3::new(t[0].into(), t[1].into(), t[2].into()) / 255.0 * 2.0 - glam::Vec3::ONE;
+            (n.length() - 1.0).abs()
+        })
+        .fold(0.0f32, f32::max);
+    assert!(
+        longest_miss <= 3f32.sqrt() / 255.0 + 1e-5,
+        "normal map level 4: a texel is {longest_miss} off unit length"
+    );
+    drop(textures);
+    assert_clean(&device);
+}
+
+/// Mipmapping is what removes the aliasing. A pixel's right value is the mean of the light
+/// over its footprint; the reference estimates it with 16 samples per pixel (rendered at 4×
+/// the size from level 0 only, so it owes nothing to the mip chains, each 4×4 block averaged
+/// in linear light). Inside the disc (the hard-edged silhouette is the same problem for both
+/// and is left out) the trilinear picture is clearly closer to it in linear light than the
+/// picture that reads level 0 only.
+///
+/// Measured on lavapipe at 256×256: RMS 0.0119 against 0.0185. A perceptual metric hardly
+/// tells them apart (mean FLIP 0.0272 against 0.0275): trilinear filtering also blurs a
+/// little more than the box, and FLIP counts blur about as it counts aliasing.
+#[test]
+fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
+    use parvo::mip_chain::srgb_to_linear;
+    use parvo::{FilterMode, MipChain};
+    let device = lavapipe();
+    let opts = small(256, 256);
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let render = |o: &task6::Options| task6::render_stage(&device, o, &textures, task6::Output::Earth).unwrap();
+    let mipmapped = render(&opts);
+    let level0_only = render(&task6::Options { mipmaps: false, ..opts.clone() });
+    let big = render(&task6::Options { mipmaps: false, ..small(1024, 1024) });
+    // The exact area filter in linear light: level 2 of the big image's chain is its 4×4 mean.
+    let chain = MipChain::build(big.as_raw(), [1024, 1024, 1], FilterMode::Srgb).unwrap();
+    let supersampled = image::RgbaImage::from_raw(256, 256, chain.level_bytes(2)).unwrap();
+    // The disc less a 3-pixel ring at the silhouette (the camera looks at the Earth's centre).
+    let radius = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), 256.0) - 3.0;
+    let rms = |img: &image::RgbaImage| {
+        let (mut sum, mut n) = (0.0f64, 0usize);
+        for (x, y, px) in img.enumerate_pixels() {
+            if (f64::from(x) + 0.5 - 128.0).hypot(f64::from(y) + 0.5 - 128.0) < radius {
+                let want = supersampled.get_pixel(x, y);
+                for c in 0..3 {
+                    sum += f64::from(srgb_to_linear(px[c]) - srgb_to_linear(want[c])).powi(2);
+                    n += 1;
+                }
+            }
+        }
+        assert!(n > 3 * 20_000, "only {n} channels compared");
+        (sum / n as f64).sqrt()
+    };
+    let (with, without) = (rms(&mipmapped), rms(&level0_only));
+    eprintln!(
+        "RMS (linear light) against 16 spp inside the disc: trilinear {with:.5}, level 0 only {without:.5}; mean FLIP {:.4} against {:.4}",
+        common::flip_mean(&supersampled, &mipmapped),
+        common::flip_mean(&supersampled, &level0_only)
+    );
+    // Measured ratio 0.64; 0.75 leaves room for other CPUs' rounding, and aliasing that came
+    // back (a chain not sampled, or a sampler with max_lod 0) gives a ratio of 1.
+    assert!(with < 0.75 * without, "trilinear {with} is not clearly closer than level 0 only {without}");
+    drop(textures);
+    assert_clean(&device);
+}
+
+/// The largest angle between the interpolated vertex normal normalize(P) at a point P of a
+/// flat triangle and the sphere's normal at P's interpolated uv: how far even a perfect frame
+/// built from the interpolated normal can be rotated on this mesh.
+fn normal_uv_mismatch_deg(segments: u32) -> f64 {
+    let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL_UV).unwrap();
+    let f = mesh.layout.floats();
+    let v = |i: u32| {
+        let s = &mesh.vertices[i as usize * f..];
+        (DVec3::new(s[0].into(), s[1].into(), s[2].into()), glam::DVec2::new(s[6].into(), s[7].into()))
+    };
+    let mut worst = 0.0f64;
+    for r in 0..mesh.rings {
+        for t in sphere::quad_triangles(segments, r, 0) {
+            let [(p0, t0), (p1, t1), (p2, t2)] = t.map(v);
+            for i in 0..=16 {
+                for j in 0..=16 - i {
+                    let (a, b) = (f64::from(i) / 16.0, f64::from(j) / 16.0);
+                    let p = (p0 * (1.0 - a - b) + p1 * a + p2 * b).normalize();
+                    let uv = t0 * (1.0 - a - b) + t1 * a + t2 * b;
+                    let (lat, lon) = uv_to_lat_lon(uv.x, uv.y);
+                    worst = worst.max(p.angle_between(sphere::lat_lon_to_dir(lat, lon)));
+                }
+            }
+        }
+    }
+    worst.to_degrees()
+}
+
+/// Each frame's world normals against the truth, in a view centred on the slide's singular
+/// direction (1,1,1)/√3 (35.26° N, 45° E in the Earth's axes), facing the camera.
+#[test]
+fn tangent_frames_against_the_truth() {
+    let device = lavapipe();
+    let mut opts = small(192, 192);
+    opts.view_lat = (1.0f64 / 3f64.sqrt()).asin().to_degrees();
+    opts.view_lon = 45.0;
+    let segments = opts.earth_segments().unwrap();
+    let textures = task6::load_textures(&device, &opts).unwrap();
+    let truth = task6::reference_normals(&opts, &textures.normal_map_rgba);
+    let on_mesh = task6::reference_normals_on_mesh(&opts, &textures.normal_map_rgba).unwrap();
+    let mesh_share = task6::compare_references(&on_mesh, &truth);
+
+    // The bound for a frame that follows the UVs, against the truth as the mesh samples it:
+    // (1) the frame is built around the interpolated normal, which differs from the exact
+    // normal at the interpolated uv by at most `mismatch`; rotating a frame by an angle moves
+    // the mapped normal by at most that angle. (2) The GPU may filter 8-bit texels in 8-bit
+    // precision (lavapipe does, and the Vulkan spec allows it), so the filtered texel can be
+    // one code off in each component: 2/255 in x and in y, an angle of atan(√2·2/255) ≈ 0.64°.
+    let mismatch = normal_uv_mismatch_deg(segments);
+    let quantum = (2f64.sqrt() * 2.0 / 255.0).atan().to_degrees();
+    let frame_bound = mismatch + quantum;
+    // Against the truth itself the angles add (triangle inequality, pixel by pixel, so also
+    // for the means): the mesh's share, computed on the CPU, plus the frame's bound.
+    let truth_bound = mesh_share.mean_deg + frame_bound;
+
+    let mut stats = std::collections::HashMap::new();
+    for frame in TangentFrame::ALL {
+        let (normals, _) = task6::render_normals(&device, &opts, &textures, frame, 1).unwrap();
+        let vs_truth = task6::compare_normals(&normals, &truth);
+        let vs_mesh = task6::compare_normals(&normals, &on_mesh);
+        eprintln!("{:<12} vs truth {vs_truth:?}\n{:<12} vs mesh  {vs_mesh:?}", frame.name(), "");
+        assert!(vs_truth.pixels > 20_000, "{}: only {} pixels compared", frame.name(), vs_truth.pixels);
+        if frame != TangentFrame::Slide {
+            assert_eq!(vs_truth.nan_pixels, 0, "{}: NaN pixels", frame.name());
+            assert!(vs_truth.max_deg.is_finite());
+        }
+        stats.insert(frame, (vs_truth, vs_mesh));
+    }
+    let (analytic, analytic_mesh) = stats[&TangentFrame::Analytic];
+    eprintln!("mesh share {mesh_share:?}; mismatch {mismatch:.3}°, quantum {quantum:.3}°");
+    // The lesson's default.
+    assert!(analytic.mean_deg < truth_bound, "analytic mean {} >= {truth_bound}", analytic.mean_deg);
+    for frame in [TangentFrame::Analytic, TangentFrame::MikkTSpace] {
+        let (_, m) = stats[&frame];
+        assert!(m.mean_deg < frame_bound, "{}: own error {} >= {frame_bound}", frame.name(), m.mean_deg);
+    }
+    // The derivative frame's T is the gradient of u over one flat triangle; it differs from
+    // the exact east by at most the triangle's angular size, 360°/segments.
+    let (_, d) = stats[&TangentFrame::Derivatives];
+    let facet = 360.0 / f64::from(segments);
+    assert!(d.max_deg < facet + frame_bound, "derivatives: own error up to {} >= {}", d.max_deg, facet + frame_bound);
+    // Frames that ignore the UVs rotate the relief: many times the UV-following error.
+    for frame in [TangentFrame::Slide, TangentFrame::StableOnb] {
+        let (_, m) = stats[&frame];
+        assert!(m.mean_deg > 5.0 * analytic_mesh.mean_deg, "{}: {} is not clearly worse", frame.name(), m.mean_deg);
+    }
+    // Around the singular point the slide's frame spins through every angle.
+    assert!(stats[&TangentFrame::Slide].0.max_deg > 90.0);
+    drop(textures);
+    assert_clean(&device);
+}
+
+/// Per-vertex lighting is worse than per-pixel on a coarse sphere, and both converge to the
+/// analytic answer as the sphere gets finer.
+#[test]
+fn per_pixel_lighting_beats_per_vertex_lighting() {
+    let device = lavapipe();
+    let opts = small(160, 160);
+    let truth = task6::reference_diffuse(&opts);
+    let measure = (1.0, 0.0, vk::Format::R32G32B32A32_SFLOAT);
+    let err = |segments: u32, per_vertex: bool| {
+        let (target, _) = task6::render_diffuse(&device, &opts, segments, per_vertex, measure, 1).unwrap();
+        task6::compare_diffuse(&target.read_f32().unwrap(), &truth).0
+    };
+    let (v12, p12, v48) = (err(12, true), err(12, false), err(48, true));
+    eprintln!("mean |error|: per vertex 12 seg {v12:.5}, per pixel 12 seg {p12:.5}, per vertex 48 seg {v48:.5}");
+    assert!(v12 > 1.3 * p12, "per vertex {v12} vs per pixel {p12}");
+    // Halving the triangle size quarters the interpolation error (second order): 4× finer
+    // should give well over 4× less.
+    assert!(v48 < v12 / 4.0, "{v48} vs {v12}");
+    assert_clean(&device);
+}
+
+/// The Earth's normal map: mostly blue, tilted where the Himalaya are.
+#[test]
+fn earth_normal_map_is_blue_with_tilted_mountains() {
+    let grey = parvo::texture::load_luma8(&std::path::Path::new(task6::ASSETS).join("earth-topology.png")).unwrap();
+    let heights =
+        parvo::normal_map::HeightMap::from_gray8(&grey, parvo::normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL).unwrap();
+    let map = parvo::normal_map::NormalMap::from_height_map(&heights, &Default::default()).unwrap();
+    assert!(map.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5 && n.z > 0.0));
+    let blue = map.mean_blue();
+    assert!(blue > 0.95 && blue < 1.0, "mean blue {blue}");
+    // Texel of (28° N, 87° E), Everest's neighbourhood: steep at 30× exaggeration.
+    let (col, row) = (((87.0 + 180.0) / 360.0 * 2048.0) as u32, ((90.0 - 28.0) / 180.0 * 1024.0) as u32);
+    let tilt = (row - 8..row + 8)
+        .flat_map(|r| (col - 8..col + 8).map(move |c| (c, r)))
+        .map(|(c, r)| map.at(c, r).z.acos().to_degrees())
+        .fold(0.0f32, f32::max);
+    assert!(tilt > 20.0, "Himalaya tilt {tilt}°");
+    // And the middle of the Pacific is flat.
+    assert_eq!(map.at(((-150.0 + 180.0) / 360.0 * 2048.0) as u32, 512).z, 1.0);
+}
