@@ -1,7 +1,7 @@
 # parvo: two commands.
 #   make run    install what is missing, build, run every lesson, write PNGs under out/
 #   make test   install what is missing, lint, run the whole test suite under lavapipe
-# Also: make deps, make build, make lint, make report, make clean.
+# Also: make deps, make build, make lint, make report, make bench, make clean.
 
 SHELL := /bin/bash
 CARGO ?= cargo
@@ -17,7 +17,7 @@ LESSONS := $(basename $(notdir $(wildcard samples/[0-9][0-9]_*.rs))) \
            $(basename $(notdir $(wildcard samples/task*.rs)))
 REPORTS := $(basename $(notdir $(wildcard samples/report_*.rs)))
 
-.PHONY: run test deps build lint report clean
+.PHONY: run test deps build lint report bench clean
 
 deps:
 	@missing=""; \
@@ -45,15 +45,19 @@ lint:
 	$(CARGO) clippy --all-targets --release -- -D warnings
 
 # The whole suite in release (lavapipe renders the same either way; release keeps CPU-side
-# reference code fast), then the OBJ robustness tests again in debug, where integer
-# overflow panics are on: malformed input must give errors in both.
+# reference code fast), then the OBJ tests again in debug, where integer overflow panics and
+# debug assertions are on: malformed input must give errors, never panics, in both.
 test: deps lint
 	$(CARGO) test --release
-	@if [ -f tests/mesh_obj.rs ]; then $(CARGO) test --test mesh_obj; fi
+	$(CARGO) test --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
 
 report: build
 	@mkdir -p out/report
 	@set -e; for r in $(REPORTS); do echo "== $$r"; ./target/release/examples/$$r; done
+
+# OBJ loading speed: MeshObjFile against bare tobj on a generated file of a million triangles.
+bench: build
+	./target/release/examples/bench_obj_load
 
 clean:
 	rm -rf out target/screenshots
