@@ -19,9 +19,17 @@ use std::time::Instant;
 
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
 
-/// The grid: `n`×`n` cells, so 2n² triangles; n = 708 gives just over a million.
-const N: usize = 708;
-const RUNS: usize = 5;
+/// Benchmark: MeshObjFile against bare tobj on a generated million-triangle OBJ.
+#[derive(clap::Parser, Debug)]
+#[command(about = "Benchmark: load a generated 1M-triangle OBJ with MeshObjFile and with bare tobj")]
+struct Args {
+    /// Grid size n: n×n cells, 2n² triangles (708 gives just over a million).
+    #[arg(long, default_value_t = 708, value_parser = clap::value_parser!(u32).range(1..=4000))]
+    grid: u32,
+    /// Timed loads per loader and file (the median is reported).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+    runs: u32,
+}
 
 fn grid_obj(n: usize, quads: bool) -> String {
     let mut s = String::with_capacity(80 * n * n * 2);
@@ -68,6 +76,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() -> std::process::ExitCode {
+    let args = <Args as clap::Parser>::parse();
+    let (n, runs) = (args.grid as usize, args.runs as usize);
     if cfg!(debug_assertions) {
         eprintln!("note: a debug build; run with `--release` for numbers worth reporting");
     }
@@ -79,7 +89,7 @@ fn main() -> std::process::ExitCode {
     }
     for quads in [false, true] {
         let name = if quads { "grid_1m_quads.obj" } else { "grid_1m_triangles.obj" };
-        let text = grid_obj(N, quads);
+        let text = grid_obj(n, quads);
         let path = dir.join(name);
         if let Err(e) = std::fs::write(&path, &text) {
             eprintln!("error: cannot write {}: {e}", path.display());
@@ -90,7 +100,7 @@ fn main() -> std::process::ExitCode {
 
         let (mut parvo_ms, mut tobj_ms) = (Vec::new(), Vec::new());
         let (mut parvo_tris, mut tobj_tris) = (0, 0);
-        for _ in 0..RUNS {
+        for _ in 0..runs {
             let t = Instant::now();
             match MeshObjFile::from_bytes(&bytes, name, &ObjOptions::default()) {
                 Ok(m) => parvo_tris = m.stats().triangles,
@@ -115,7 +125,7 @@ fn main() -> std::process::ExitCode {
             tobj_ms.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let (p, t) = (median(parvo_ms), median(tobj_ms));
-        println!("{name}: {mb:.1} MB, {parvo_tris} triangles (tobj: {tobj_tris}), median of {RUNS} runs");
+        println!("{name}: {mb:.1} MB, {parvo_tris} triangles (tobj: {tobj_tris}), median of {runs} runs");
         println!("  MeshObjFile  {p:8.1} ms  {:7.1} MB/s", mb / (p / 1e3));
         println!("  tobj         {t:8.1} ms  {:7.1} MB/s", mb / (t / 1e3));
         println!("  MeshObjFile takes {:.2}x the time of bare tobj", p / t);
