@@ -45,7 +45,7 @@ pub struct PlaneCamera {
 impl PlaneCamera {
     /// The course's classic view: low camera, looking slightly down, plane to a far horizon.
     pub const CLASSIC: PlaneCamera =
-        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 60.0 };
+        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 40.0 };
 
     /// The texture coordinate seen at the continuous pixel position `(x, y)` of a
     /// `width`×`height` image (pixel centres are at `+0.5`), or `None` for sky.
