@@ -333,6 +333,56 @@ impl ReferenceSampler {
     }
 }
 
+impl ReferenceSampler {
+    /// The CTS-style acceptance range of [`ReferenceSampler::sample_anisotropic`]: for each of
+    /// the `N` samples along the major axis, the range over texel shifts `{−ε, 0, +ε}` per
+    /// axis and LOD shifts `{−δ, 0, +δ}` (as in [`ReferenceSampler::bounds`]), averaged.
+    pub fn anisotropic_bounds(
+        &self,
+        image: &RefImage,
+        coord: [f64; 3],
+        ddx: [f64; 3],
+        ddy: [f64; 3],
+        texel_bits: u32,
+        mip_bits: u32,
+    ) -> ([f64; 4], [f64; 4]) {
+        let (base, eta) = self.lod_base(image, ddx, ddy);
+        let e = image.levels[0].0;
+        let len = |d: [f64; 3]| (0..image.dims).map(|a| (d[a] * f64::from(e[a])).powi(2)).sum::<f64>();
+        let major = if len(ddx) >= len(ddy) { ddx } else { ddy };
+        let n = eta.ceil().max(1.0) as usize;
+        let eps = 1.0 / f64::from(1u32 << texel_bits);
+        let delta = 1.0 / f64::from(1u32 << mip_bits);
+        let (mut lo, mut hi) = ([0.0f64; 4], [0.0f64; 4]);
+        for i in 0..n {
+            let t = (i as f64 + 0.5) / n as f64 - 0.5;
+            let c: [f64; 3] = std::array::from_fn(|a| coord[a] + t * major[a]);
+            let (mut l, mut h) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+            for dl in [-delta, 0.0, delta] {
+                let lambda = self.lod(base, dl);
+                for k in 0..3usize.pow(image.dims as u32) {
+                    let mut shift = [0.0; 3];
+                    let mut rest = k;
+                    for s in shift.iter_mut().take(image.dims) {
+                        *s = [-eps, 0.0, eps][rest % 3];
+                        rest /= 3;
+                    }
+                    let v = self.sample_at_lod(image, c, lambda, shift);
+                    for ch in 0..4 {
+                        l[ch] = l[ch].min(v[ch]);
+                        h[ch] = h[ch].max(v[ch]);
+                    }
+                }
+            }
+            for ch in 0..4 {
+                lo[ch] += l[ch] / n as f64;
+                hi[ch] += h[ch] / n as f64;
+            }
+        }
+        (lo, hi)
+    }
+}
+
 /// The **supersampled ground truth** of one pixel: the mean of `n`×`n` stratified samples of
 /// level 0 (bilinear, so the texture is treated as a continuous function) at the texture
 /// coordinates `uv_at(x, y)` returns for points `(x, y)` spread evenly over the pixel's square

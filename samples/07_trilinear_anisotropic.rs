@@ -1,2 +1,186 @@
-//! Work in progress.
-fn main() {}
+//! # Lesson 07: trilinear and anisotropic filtering
+//!
+//! **Slides:** Part 1, topic 10, "Filtering" [Фильтрация]: trilinear and anisotropic.
+//!
+//! **Trilinear** filtering is bilinear inside each of the two mip levels nearest to the LOD,
+//! blended by the LOD's fraction: eight texels, four from each level (Vulkan:
+//! `min_filter LINEAR` + `mipmap_mode LINEAR`). It removes the noise and the level bands of
+//! lesson 06, but on a surface seen at a grazing angle the pixel's footprint is long and
+//! thin, and the LOD follows its *long* side, so the picture blurs across the short side.
+//!
+//! **Anisotropic** filtering keeps that detail. The slide explains it with **RIP maps**:
+//! besides the square levels store every anisotropic halving (256×128, 128×256, 128×64, …)
+//! and read the one whose aspect matches the footprint, at about 4 times the memory of the
+//! texture instead of 4/3 (`engine/mip_chain.rs`, `rip_map_bytes`). Real GPUs do it
+//! differently, as the Vulkan spec's note describes: with `η = min(ρmax/ρmin, maxAnisotropy)`
+//! take `N = ⌈η⌉` trilinear samples spread along the footprint's major axis at the finer
+//! LOD `log2(ρmax/η)`, and average them. Each ×2 of the maximum doubles the samples (cost)
+//! and halves the blur along the major axis, until `N` reaches the footprint's real aspect.
+//!
+//! lavapipe's hardware anisotropy is on/off: every level from 2 to 16 gives the same image
+//! (Mesa 22 ports an elliptical weighted-average filter), at about 14 times the cost of
+//! trilinear. So this lesson also runs the N-sample scheme **written out in the shader**
+//! (`shaders-glsl/plane.frag`, variant `SHADER_ANISO`) where the levels really differ, and
+//! compares both with trilinear.
+//!
+//! ## Output
+//! - `out/07_trilinear.png`: trilinear, sharp near, blurred towards the horizon.
+//! - `out/07_hw_aniso_x2.png` … `x16.png`: the sampler's `anisotropy` field at 2, 4, 8, 16.
+//! - `out/07_shader_aniso_x2.png` … `x16.png`: the N-sample scheme with at most 2 … 16 samples.
+//!
+//! ## Try this
+//! - `--max-aniso 16` only, then compare `07_shader_aniso_x16.png` with `07_trilinear.png`
+//!   near the horizon: the checker cells stay separate much further away.
+//! - `--frames 20` and read the printed GPU times: how much does each doubling cost?
+//! - `--lod-bias 1` on both: anisotropy cannot bring back detail that a positive bias threw away.
+
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use clap::Parser;
+use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::metrics::flip_mean;
+use parvo::mip_chain::{self, FilterMode, MipChain};
+use parvo::plane_scene::{median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
+
+/// Lesson 07: trilinear against hardware and shader anisotropic filtering.
+#[derive(Parser, Debug)]
+#[command(about = "Lesson 07: trilinear and anisotropic filtering")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Draw only this anisotropy level (2, 4, 8 or 16) instead of all four.
+    #[arg(long, value_parser = ["2", "4", "8", "16"])]
+    max_aniso: Option<String>,
+    /// Timed frames per image (after one untimed warm-up frame).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    frames: u32,
+    /// LOD bias of every sampler.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    lod_bias: f32,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 512, value_parser = clap::value_parser!(u32).range(16..=4096))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 384, value_parser = clap::value_parser!(u32).range(16..=4096))]
+    height: u32,
+}
+
+/// The anisotropy levels of the slide (×2, ×4, ×8) and lavapipe's maximum, 16.
+pub const LEVELS: [u32; 4] = [2, 4, 8, 16];
+
+/// The trilinear sampler (slide mode 4), REPEAT so the texture tiles the plane.
+pub fn trilinear(lod_bias: f32) -> SamplerDesc {
+    SamplerDesc {
+        mag_filter: vk::Filter::LINEAR,
+        min_filter: vk::Filter::LINEAR,
+        mipmap_mode: vk::SamplerMipmapMode::LINEAR,
+        address: [vk::SamplerAddressMode::REPEAT; 3],
+        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+        anisotropy: None,
+        lod_bias,
+        min_lod: 0.0,
+        max_lod: vk::LOD_CLAMP_NONE,
+    }
+}
+
+/// Trilinear plus hardware anisotropy of at most `level` (checked against the device's
+/// `samplerAnisotropy` feature and `maxSamplerAnisotropy` by `Sampler::new`).
+pub fn hardware_anisotropic(level: u32, lod_bias: f32) -> SamplerDesc {
+    SamplerDesc { anisotropy: Some(level as f32), ..trilinear(lod_bias) }
+}
+
+/// The plane texture (256×256 sRGB) with the exact mip chain, made in linear light.
+pub fn plane_texture_image(device: &Arc<Device>) -> Result<Image> {
+    let tex = plane_texture(256);
+    let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
+    let levels = chain.to_bytes();
+    let slices: Vec<&[u8]> = levels.iter().map(|l| l.as_slice()).collect();
+    let desc = ImageDesc {
+        mip_levels: levels.len() as u32,
+        ..ImageDesc::new_2d("plane texture", 256, 256, vk::Format::R8G8B8A8_SRGB, vk::ImageUsageFlags::SAMPLED)
+    };
+    texture::upload(device, desc, &slices)
+}
+
+/// One rendered configuration: its name, image and median GPU milliseconds.
+pub struct Rendered {
+    /// File-name stem, e.g. `hw_aniso_x4`.
+    pub name: String,
+    /// The picture.
+    pub image: image::RgbaImage,
+    /// Median GPU time of the timed frames.
+    pub gpu_ms: f64,
+}
+
+/// Renders trilinear, hardware anisotropy and shader anisotropy at each of `levels`.
+pub fn render_all(
+    device: &Arc<Device>,
+    size: (u32, u32),
+    levels: &[u32],
+    frames: u32,
+    lod_bias: f32,
+) -> Result<Vec<Rendered>> {
+    let texture = plane_texture_image(device)?;
+    let scene = PlaneScene::new(device, &texture, size, PlaneCamera::CLASSIC)?;
+    let tri = Sampler::new(device, "trilinear", trilinear(lod_bias))?;
+    let mut out = Vec::new();
+    let mut draw = |name: String, sampler: &Sampler, shading: Shading| -> Result<()> {
+        let (image, times) = scene.render_timed(sampler, shading, 1, frames)?;
+        out.push(Rendered { name, image, gpu_ms: median(&times) });
+        Ok(())
+    };
+    draw("trilinear".into(), &tri, Shading::Hardware)?;
+    for &n in levels {
+        let hw = Sampler::new(device, &format!("anisotropy x{n}"), hardware_anisotropic(n, lod_bias))?;
+        draw(format!("hw_aniso_x{n}"), &hw, Shading::Hardware)?;
+    }
+    for &n in levels {
+        // The shader does the anisotropic part; the sampler stays trilinear.
+        draw(format!("shader_aniso_x{n}"), &tri, Shading::ShaderAnisotropic(n))?;
+    }
+    Ok(out)
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let levels: Vec<u32> = match &args.max_aniso {
+        Some(n) => vec![n.parse().unwrap_or(16)],
+        None => LEVELS.to_vec(),
+    };
+    let rendered = render_all(&device, (args.width, args.height), &levels, args.frames, args.lod_bias)?;
+    let tri = &rendered[0];
+    for r in &rendered {
+        save_png(&args.common.out.join(format!("07_{}.png", r.name)), &r.image)?;
+        let same_as_tri = if r.name == tri.name {
+            String::new()
+        } else {
+            format!(", FLIP vs trilinear {:.4}", flip_mean(&tri.image, &r.image))
+        };
+        println!("{:<16} {:>8.2} GPU ms{same_as_tri}", r.name, r.gpu_ms);
+    }
+    let hw: Vec<&Rendered> = rendered.iter().filter(|r| r.name.starts_with("hw_")).collect();
+    let identical = hw.windows(2).all(|w| w[0].image == w[1].image);
+    println!(
+        "hardware anisotropy levels {} on {}",
+        if identical { "give byte-identical images (on/off)" } else { "differ" },
+        device.name()
+    );
+    let base = mip_chain::memory(256, 256, 1, 4);
+    let rip = mip_chain::rip_map_bytes(256, 256, 4);
+    println!(
+        "memory of the 256x256 texture: {} B alone, {} B with mipmaps (x{:.2}), {} B as a RIP map (x{:.2})",
+        base.base_bytes,
+        base.chain_bytes,
+        base.ratio(),
+        rip,
+        rip as f64 / base.base_bytes as f64
+    );
+    lesson::finish(&device)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    lesson::main(|| run(args))
+}

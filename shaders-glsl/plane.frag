@@ -28,7 +28,9 @@ void main() {
     vec3 w = vec3(d.x, d.y * cp - d.z * sp, d.y * sp + d.z * cp); // pitched down
     // Compute uv everywhere (also above the horizon) so that the 2x2-quad derivatives of the
     // pixels that do show the plane are never taken across a discarded neighbour.
-    float t = push.camera.x / max(-w.y, 1e-6);
+    // t is clamped at twice the far distance: above the horizon it would grow without bound,
+    // and the huge derivatives there make an anisotropic filter walk enormous footprints.
+    float t = min(push.camera.x / max(-w.y, 1e-6), 2.0 * push.plane.y);
     vec2 uv = vec2(w.x, w.z) * t * push.plane.x;
     bool hit = w.y < 0.0 && t * length(w) <= push.plane.y;
 #ifdef HARDWARE

@@ -170,6 +170,15 @@ fn pipeline_for(
 ) -> (GraphicsPipeline, Sampler, DescriptorSet) {
     let frag =
         [shaders::SAMPLE_AFFINE_FRAG_D1, shaders::SAMPLE_AFFINE_FRAG_D2, shaders::SAMPLE_AFFINE_FRAG_D3][tex.dims - 1];
+    pipeline_with(device, tex, target, frag)
+}
+
+fn pipeline_with(
+    device: &Arc<Device>,
+    tex: &TestTexture,
+    target: &OffscreenTarget,
+    frag: &[u32],
+) -> (GraphicsPipeline, Sampler, DescriptorSet) {
     let sampler = Sampler::new(device, "layout", SamplerDesc::NEAREST).unwrap();
     let set = DescriptorSet::new(
         device,
@@ -348,6 +357,85 @@ fn half_texel_shifted_reference_fails() {
         let wrong = compare(&tex, case, &gpu, bits, half);
         println!("{name}: half-texel-shifted reference fails in {} of {} pixels", wrong.failures, SIZE * SIZE);
         assert!(wrong.failures > (SIZE * SIZE / 2) as usize, "{name}: only {} pixels failed", wrong.failures);
+    }
+    assert_clean(&device);
+}
+
+/// The N-sample anisotropic scheme written out in a shader (the one lessons 07 and the report
+/// use, here in `sample_affine.frag`'s `D2_ANISO` variant) against the CPU anisotropic
+/// reference, for a footprint 12 texels long and 1 wide: at maximum anisotropy 2, 4, 8 and
+/// 16 it takes 2, 4, 8 and 12 samples. Tolerance: the bounds of each of the N trilinear
+/// samples averaged, plus 3/255 (three lerps, each rounded to 8 bits; averaging cannot make
+/// it worse). And the levels really differ from each other, unlike lavapipe's hardware path.
+#[test]
+fn shader_anisotropy_matches_the_anisotropic_reference() {
+    let device = lavapipe();
+    let tex = test_texture(&device, 2, [32, 32, 1]);
+    let target =
+        OffscreenTarget::new(&device, "aniso target", SIZE, SIZE, vk::Format::R32G32B32A32_SFLOAT, false).unwrap();
+    let (pipeline, _s, _set) = pipeline_with(&device, &tex, &target, shaders::SAMPLE_AFFINE_FRAG_D2_ANISO);
+    let bits = (device.limits().sub_texel_precision_bits, device.limits().mipmap_precision_bits);
+    let tri = SamplerDesc::LINEAR_MIPMAP_LINEAR.with_address(vk::SamplerAddressMode::REPEAT);
+    let (dx, dy) = ([12.0f32 / 32.0, 0.0, 0.0], [0.0f32, 1.0 / 32.0, 0.0]);
+    let mut images = Vec::new();
+    for max in [2u32, 4, 8, 16] {
+        let mut case = Case { name: "shader aniso", desc: tri, origin: [-0.7, -0.4, 0.0], dx, dy };
+        let gpu = {
+            // origin.w carries the maximum anisotropy to the shader.
+            let sampler = Sampler::new(&device, case.name, case.desc).unwrap();
+            let set = DescriptorSet::new(
+                &device,
+                case.name,
+                &[Binding::Texture {
+                    view: tex.image.view,
+                    sampler: sampler.raw,
+                    stages: vk::ShaderStageFlags::FRAGMENT,
+                }],
+            )
+            .unwrap();
+            let push = Push {
+                origin: [case.origin[0], case.origin[1], 0.0, max as f32],
+                dx: [dx[0], dx[1], 0.0, 0.0],
+                dy: [dy[0], dy[1], 0.0, 0.0],
+            };
+            target
+                .render("shader aniso", [0.0; 4], |cmd| {
+                    pipeline.bind(cmd, Some(set.set));
+                    pipeline.push(cmd, &push);
+                    parvo::commands::draw(&device, cmd, 3);
+                    Ok(())
+                })
+                .unwrap();
+            target.read_f32().unwrap()
+        };
+        // The reference reads the maximum from the sampler description's anisotropy field.
+        case.desc.anisotropy = Some(max as f32);
+        let reference = ReferenceSampler::new(case.desc);
+        let tolerance = 3.0 / 255.0 + 1e-5;
+        let f = |v: [f32; 3]| v.map(f64::from);
+        let (o, ddx, ddy) = (f(case.origin), f(dx), f(dy));
+        let (mut worst, mut dev) = (0.0f64, 0.0f64);
+        for y in 0..SIZE {
+            for x in 0..SIZE {
+                let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                let c = [o[0] + ddx[0] * px, o[1] + ddy[1] * py, 0.0];
+                let (lo, hi) = reference.anisotropic_bounds(&tex.reference, c, ddx, ddy, bits.0, bits.1);
+                let exact = reference.sample_anisotropic(&tex.reference, c, ddx, ddy);
+                for ch in 0..4 {
+                    let v = f64::from(gpu[((y * SIZE + x) * 4) as usize + ch]);
+                    worst = worst.max((lo[ch] - v).max(v - hi[ch]));
+                    dev = dev.max((v - exact[ch]).abs());
+                }
+            }
+        }
+        println!("shader anisotropy x{max}: max |gpu-ref| {dev:.5}, outside bounds by {:.5}", worst.max(0.0));
+        assert!(worst <= tolerance, "x{max}: {worst} outside the anisotropic reference's bounds");
+        images.push(gpu);
+    }
+    for (i, j) in [(0, 1), (1, 2), (2, 3)] {
+        let diff: f64 = images[i].iter().zip(&images[j]).map(|(a, b)| f64::from((a - b).abs())).sum::<f64>()
+            / images[i].len() as f64;
+        assert!(diff > 1e-3, "anisotropy levels {i} and {j} give the same image (mean difference {diff})");
     }
     assert_clean(&device);
 }
