@@ -1,2 +1,387 @@
-//! Work in progress.
-fn main() {}
+//! # Report: filtering speed against error, and mip generation
+//!
+//! **Slides:** Part 1, topics 7 to 10 ("Масштабирование", "MIP-текстурирование",
+//! "Фильтрация"), measured.
+//!
+//! Renders the tilted-plane scene of lessons 06 and 07 with every filtering configuration the
+//! course names (nearest and linear without mipmaps, the four mip modes, trilinear, hardware
+//! anisotropy, the shader's N-sample anisotropy ×2 to ×16), and measures for each:
+//! - **GPU time**: timestamp queries around the draw, the median of 21 frames after 3
+//!   warm-up frames (the first frame also pays lavapipe's shader compilation);
+//! - **error** against the supersampled ground truth (`plane_scene::ground_truth`: up to
+//!   32×32 samples of level 0 over each pixel's exact footprint), as mean FLIP (perceptual,
+//!   0 = identical) and PSNR (dB, higher is better).
+//!
+//! Then it times the two mip generators (lesson 06's GPU blit loop and the engine's exact
+//! area filter, plus the classic mistake of averaging sRGB codes) and measures every level
+//! against an f64 area-filter reference computed directly from level 0.
+//!
+//! ## Output (in `out/report/`)
+//! - `filtering.csv` (`config,gpu_ms,flip_mean,psnr_db`), `filtering.md` (the same as a
+//!   Markdown table), `filtering.png` (scatter: GPU ms across, grid every 10 ms; FLIP up, grid every 0.01;
+//!   colours in `docs/sampling.md`),
+//!   `ground_truth.png` and one `plane_<config>.png` per configuration.
+//! - `mipgen.csv` (`image,method,where,ms,level,width,height,rmse_codes,max_err_codes`),
+//!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, grid every 5; one line per method).
+//!
+//! ## Try this
+//! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
+//! - `--frames 50` for steadier medians on a busy machine.
+
+use std::io::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::Parser;
+use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::metrics::{flip_mean, psnr_db};
+use parvo::mip_chain::{self, area_reference, FilterMode, MipChain};
+use parvo::plane_scene::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
+use plotters::prelude::*;
+
+#[allow(dead_code)] // only the blit loop and its upload are used here
+#[path = "06_mipmaps.rs"]
+mod lesson06;
+
+/// Speed against error of every filtering configuration, and of mip generation.
+#[derive(Parser, Debug)]
+#[command(about = "Report: filtering speed against error, and mip generation")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(64..=4096))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(64..=4096))]
+    height: u32,
+    /// Timed frames per configuration (the median is reported; at least 20).
+    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u32).range(20..=1000))]
+    frames: u32,
+}
+
+/// Untimed frames before timing: the first pays shader compilation, the next settle caches.
+const WARMUP: u32 = 3;
+
+/// One configuration of the scene.
+struct Config {
+    name: &'static str,
+    sampler: SamplerDesc,
+    shading: Shading,
+    /// Plot colour (the family: no mips, mip modes, trilinear, hardware, shader anisotropy).
+    colour: RGBColor,
+}
+
+fn configs() -> Vec<Config> {
+    let tri = SamplerDesc::LINEAR_MIPMAP_LINEAR;
+    let c = |name, sampler, shading, colour| Config { name, sampler, shading, colour };
+    let (red, blue, green, orange, purple) = (
+        RGBColor(220, 40, 40),
+        RGBColor(40, 90, 220),
+        RGBColor(30, 160, 60),
+        RGBColor(240, 140, 0),
+        RGBColor(150, 50, 180),
+    );
+    vec![
+        c("nearest_no_mips", SamplerDesc::NEAREST, Shading::Hardware, red),
+        c("linear_no_mips", SamplerDesc::LINEAR, Shading::Hardware, red),
+        c("nearest_mipmap_nearest", SamplerDesc::NEAREST_MIPMAP_NEAREST, Shading::Hardware, blue),
+        c("linear_mipmap_nearest", SamplerDesc::LINEAR_MIPMAP_NEAREST, Shading::Hardware, blue),
+        c("nearest_mipmap_linear", SamplerDesc::NEAREST_MIPMAP_LINEAR, Shading::Hardware, blue),
+        c("trilinear (linear_mipmap_linear)", tri, Shading::Hardware, green),
+        c("hw_aniso_x2", SamplerDesc { anisotropy: Some(2.0), ..tri }, Shading::Hardware, orange),
+        c("hw_aniso_x4", SamplerDesc { anisotropy: Some(4.0), ..tri }, Shading::Hardware, orange),
+        c("hw_aniso_x8", SamplerDesc { anisotropy: Some(8.0), ..tri }, Shading::Hardware, orange),
+        c("hw_aniso_x16", SamplerDesc { anisotropy: Some(16.0), ..tri }, Shading::Hardware, orange),
+        c("shader_aniso_x2", tri, Shading::ShaderAnisotropic(2), purple),
+        c("shader_aniso_x4", tri, Shading::ShaderAnisotropic(4), purple),
+        c("shader_aniso_x8", tri, Shading::ShaderAnisotropic(8), purple),
+        c("shader_aniso_x16", tri, Shading::ShaderAnisotropic(16), purple),
+    ]
+}
+
+/// One measured row.
+struct Row {
+    name: String,
+    gpu_ms: f64,
+    flip: f32,
+    psnr: f64,
+    colour: RGBColor,
+}
+
+fn write_file(path: &Path, text: &str) -> Result<()> {
+    let mut f = std::fs::File::create(path).map_err(|source| Error::Io {
+        action: "cannot create",
+        path: path.into(),
+        source,
+    })?;
+    f.write_all(text.as_bytes()).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn plot_error(e: impl std::fmt::Display) -> Error {
+    Error::invalid("plot", e.to_string())
+}
+
+/// A scatter plot without text (no font dependency, see `docs/sampling.md`): x across from 0,
+/// y up from 0, light grid lines every `step.0` in x and `step.1` in y. The Markdown next to
+/// it names the axes and colours.
+fn scatter(path: &Path, points: &[(f64, f64, RGBColor)], lines: &[Vec<(f64, f64)>], step: (f64, f64)) -> Result<()> {
+    let xmax = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.08;
+    let ymax = points.iter().map(|p| p.1).fold(0.0, f64::max) * 1.08;
+    let root = BitMapBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE).map_err(plot_error)?;
+    let mut chart = ChartBuilder::on(&root).margin(24).build_cartesian_2d(0.0..xmax, 0.0..ymax).map_err(plot_error)?;
+    let grey = RGBColor(225, 225, 225);
+    let mut x = step.0;
+    while x < xmax {
+        chart.draw_series(LineSeries::new([(x, 0.0), (x, ymax)], grey)).map_err(plot_error)?;
+        x += step.0;
+    }
+    let mut y = step.1;
+    while y < ymax {
+        chart.draw_series(LineSeries::new([(0.0, y), (xmax, y)], grey)).map_err(plot_error)?;
+        y += step.1;
+    }
+    chart.draw_series(LineSeries::new([(0.0, 0.0), (xmax, 0.0)], BLACK)).map_err(plot_error)?;
+    chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, ymax)], BLACK)).map_err(plot_error)?;
+    for line in lines {
+        chart.draw_series(LineSeries::new(line.iter().copied(), RGBColor(160, 160, 160))).map_err(plot_error)?;
+    }
+    chart
+        .draw_series(PointSeries::of_element(points.iter().map(|p| (p.0, p.1, p.2)), 6, BLACK, &|(x, y, c), s, _| {
+            EmptyElement::at((x, y)) + Circle::new((0, 0), s, c.filled())
+        }))
+        .map_err(plot_error)?;
+    root.present().map_err(plot_error)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> {
+    let size = (args.width, args.height);
+    let tex = plane_texture(256);
+    let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
+    let image =
+        lesson06::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
+    let scene = PlaneScene::new(device, &image, size, PlaneCamera::CLASSIC)?;
+    println!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
+    let t0 = Instant::now();
+    let truth = ground_truth(&PlaneCamera::CLASSIC, &tex, size);
+    println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
+    save_png(&dir.join("ground_truth.png"), &truth)?;
+    let all = configs();
+    let mut rows = Vec::new();
+    for (i, c) in all.iter().enumerate() {
+        let sampler = Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT))?;
+        let (img, times) = scene.render_timed(&sampler, c.shading, WARMUP, args.frames)?;
+        let row = Row {
+            name: c.name.into(),
+            gpu_ms: median(&times),
+            flip: flip_mean(&truth, &img),
+            psnr: psnr_db(&truth, &img),
+            colour: c.colour,
+        };
+        println!(
+            "[{:>2}/{}] {:<34} {:>8.3} GPU ms  FLIP {:.4}  PSNR {:.2} dB",
+            i + 1,
+            all.len(),
+            row.name,
+            row.gpu_ms,
+            row.flip,
+            row.psnr
+        );
+        let file = c.name.split(' ').next().unwrap_or(c.name);
+        save_png(&dir.join(format!("plane_{file}.png")), &img)?;
+        rows.push(row);
+    }
+    let mut csv = String::from("config,gpu_ms,flip_mean,psnr_db\n");
+    let mut md = format!(
+        "Tilted plane, {}x{} pixels, 256x256 sRGB texture with exact mips, on {}; GPU ms = median of {} frames.\n\n\
+         | configuration | GPU ms | FLIP mean (lower is better) | PSNR dB (higher is better) |\n|---|---:|---:|---:|\n",
+        size.0,
+        size.1,
+        device.name(),
+        args.frames
+    );
+    for r in &rows {
+        csv +=
+            &format!("{},{:.4},{:.5},{:.3}\n", r.name.split(' ').next().unwrap_or(&r.name), r.gpu_ms, r.flip, r.psnr);
+        md += &format!("| {} | {:.2} | {:.4} | {:.2} |\n", r.name, r.gpu_ms, r.flip, r.psnr);
+    }
+    write_file(&dir.join("filtering.csv"), &csv)?;
+    write_file(&dir.join("filtering.md"), &md)?;
+    let points: Vec<(f64, f64, RGBColor)> = rows.iter().map(|r| (r.gpu_ms, f64::from(r.flip), r.colour)).collect();
+    let shader_line: Vec<(f64, f64)> =
+        rows.iter().filter(|r| r.name.starts_with("shader")).map(|r| (r.gpu_ms, f64::from(r.flip))).collect();
+    // Grid: every 10 GPU ms across, every 0.01 FLIP up.
+    scatter(&dir.join("filtering.png"), &points, &[shader_line], (10.0, 0.01))?;
+    Ok(rows)
+}
+
+/// The test image for mip generation: the plane texture cropped to an odd 255×127, with a
+/// one-texel bright column, so the blit chain meets odd sizes at every level.
+fn mip_test_image() -> image::RgbaImage {
+    let tex = plane_texture(256);
+    let mut img = image::imageops::crop_imm(&tex, 0, 0, 255, 127).to_image();
+    for y in 0..127 {
+        img.put_pixel(100, y, image::Rgba([255, 255, 255, 255]));
+    }
+    img
+}
+
+/// Errors of each level (8-bit sRGB codes) against the f64 area reference, in sRGB codes.
+fn level_errors(levels: &[Vec<u8>], level0: &[u8], extent: [u32; 3]) -> Vec<(f64, f64)> {
+    levels
+        .iter()
+        .enumerate()
+        .map(|(l, bytes)| {
+            let reference = area_reference(level0, extent, FilterMode::Srgb, l as u32);
+            let (mut sum, mut max, mut n) = (0.0f64, 0.0f64, 0u64);
+            for (t, r) in bytes.chunks_exact(4).zip(&reference) {
+                for c in 0..3 {
+                    // The reference's exact sRGB code, unrounded.
+                    let want = srgb_code(r[c]);
+                    let d = f64::from(t[c]) - want;
+                    sum += d * d;
+                    max = max.max(d.abs());
+                    n += 1;
+                }
+            }
+            ((sum / n.max(1) as f64).sqrt(), max)
+        })
+        .collect()
+}
+
+/// Linear light to an unrounded sRGB code 0..=255.
+fn srgb_code(l: f64) -> f64 {
+    let l = l.clamp(0.0, 1.0);
+    255.0 * if l <= 0.0031308 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
+}
+
+fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
+    let img = mip_test_image();
+    let (w, h) = img.dimensions();
+    let extent = [w, h, 1];
+    let format = vk::Format::R8G8B8A8_SRGB;
+    println!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
+    // GPU blit chain (lesson 06's loop), timed with timestamps around the loop alone.
+    let image = lesson06::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
+    let timer = GpuTimer::new(device, "blit chain timer")?;
+    let mut times = Vec::new();
+    for frame in 0..WARMUP + args.frames {
+        device.submit_once("timed blit chain", |cmd| {
+            // Every level back to TRANSFER_DST (contents kept: the old layout is not
+            // UNDEFINED), after the previous run's shader-read transitions, so the loop runs
+            // again exactly as the first time.
+            image.barrier(
+                cmd,
+                image.full_range(),
+                (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
+                (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE),
+                (
+                    vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+                    vk::AccessFlags2::TRANSFER_WRITE | vk::AccessFlags2::TRANSFER_READ,
+                ),
+            );
+            timer.start(cmd);
+            lesson06::record_blit_chain(device, cmd, &image);
+            timer.stop(cmd);
+            Ok(())
+        })?;
+        if frame >= WARMUP {
+            times.push(timer.millis()?);
+        }
+    }
+    let blit_ms = median(&times);
+    let blit_levels: Vec<Vec<u8>> = (0..image.desc.mip_levels)
+        .map(|l| mip_chain::read_level(device, &image, l, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))
+        .collect::<Result<_>>()?;
+    // CPU exact filter and the gamma-space mistake, timed on the wall clock (median).
+    let cpu = |mode: FilterMode| -> Result<(f64, Vec<Vec<u8>>)> {
+        let mut times = Vec::new();
+        let mut levels = Vec::new();
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            levels = MipChain::build(img.as_raw(), extent, mode)?.to_bytes();
+            times.push(t0.elapsed().as_secs_f64() * 1e3);
+        }
+        Ok((median(&times), levels))
+    };
+    let (exact_ms, exact_levels) = cpu(FilterMode::Srgb)?;
+    let (naive_ms, naive_levels) = cpu(FilterMode::Unorm)?;
+    let methods = [
+        ("gpu_blit_chain", "gpu", blit_ms, &blit_levels),
+        ("cpu_exact_area_linear_light", "cpu", exact_ms, &exact_levels),
+        ("cpu_box_on_srgb_codes (mistake)", "cpu", naive_ms, &naive_levels),
+    ];
+    let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
+    let mut md = format!(
+        "{w}x{h} sRGB image (the plane texture cropped to odd sizes, plus a one-texel white column); \
+         error of each level in 8-bit sRGB codes against the f64 area reference computed directly from level 0.\n\n\
+         | method | ms | {} |\n|---|---:|{}\n",
+        (0..blit_levels.len()).map(|l| format!("level {l} RMSE / max")).collect::<Vec<_>>().join(" | "),
+        "---:|".repeat(blit_levels.len())
+    );
+    let colours = [RGBColor(240, 140, 0), RGBColor(30, 160, 60), RGBColor(220, 40, 40)];
+    let mut lines = Vec::new();
+    let mut points = Vec::new();
+    for (k, (name, place, ms, levels)) in methods.iter().enumerate() {
+        let errs = level_errors(levels, img.as_raw(), extent);
+        md += &format!("| {name} ({place}) | {ms:.3} |");
+        for (l, (rmse, max)) in errs.iter().enumerate() {
+            let e = mip_chain::level_extent(w, h, 1, l as u32);
+            csv += &format!(
+                "{w}x{h},{},{place},{ms:.4},{l},{},{},{rmse:.4},{max:.4}\n",
+                name.split(' ').next().unwrap_or(name),
+                e[0],
+                e[1]
+            );
+            md += &format!(" {rmse:.2} / {max:.1} |");
+            points.push((l as f64, *rmse, colours[k]));
+        }
+        md += "\n";
+        lines.push(errs.iter().enumerate().map(|(l, e)| (l as f64, e.0)).collect());
+        println!(
+            "  {name:<34} {ms:>8.3} ms ({place}); RMSE per level: {}",
+            errs.iter().map(|e| format!("{:.2}", e.0)).collect::<Vec<_>>().join(" ")
+        );
+    }
+    // The one number the bright column is about: the 1×1 level.
+    let last = blit_levels.len() - 1;
+    let true_mean = area_reference(img.as_raw(), extent, FilterMode::Srgb, last as u32)[0];
+    md += &format!(
+        "\n1x1 level, red channel: reference {:.1}, exact filter {}, blit chain {}, box on sRGB codes {}.\n",
+        srgb_code(true_mean[0]),
+        exact_levels[last][0],
+        blit_levels[last][0],
+        naive_levels[last][0]
+    );
+    write_file(&dir.join("mipgen.csv"), &csv)?;
+    write_file(&dir.join("mipgen.md"), &md)?;
+    // Grid: one column per level, every 5 codes of RMSE up.
+    scatter(&dir.join("mipgen.png"), &points, &lines, (1.0, 5.0))?;
+    Ok(())
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let dir = args.common.out.join("report");
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+        action: "cannot create folder",
+        path: dir.clone(),
+        source,
+    })?;
+    filtering(&device, &args, &dir)?;
+    mipgen(&device, &args, &dir)?;
+    lesson::finish(&device)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    lesson::main(|| run(args))
+}
