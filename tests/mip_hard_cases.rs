@@ -68,9 +68,8 @@ fn odd_and_thin_chains_are_right_to_the_last_level() {
         }
         let last = chain.levels.len() - 1;
         let reference = area_reference(&level0, [w, h, 1], FilterMode::Unorm, last as u32);
-        for c in 0..4 {
-            let got = f64::from(chain.levels[last].texels[0][c]);
-            assert!((got - reference[0][c]).abs() < 1e-5, "{w}x{h} 1x1 level: {got} != {}", reference[0][c]);
+        for (&got, &want) in chain.levels[last].texels[0].iter().zip(&reference[0]) {
+            assert!((f64::from(got) - want).abs() < 1e-5, "{w}x{h} 1x1 level: {got} != {want}");
         }
         // The GPU chain: same levels, and a constant texture stays exactly constant.
         let constant: Vec<u8> = (0..w * h).flat_map(|_| [200u8, 100, 50, 255]).collect();
