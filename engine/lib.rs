@@ -14,23 +14,32 @@
 #![warn(missing_docs)]
 
 pub mod buffer;
+pub mod camera;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
 pub mod error;
+pub mod icosphere;
 pub mod image;
+pub mod image_view;
 pub mod instance;
 pub mod lesson;
 pub mod metrics;
 pub mod mip_chain;
+pub mod normal_map;
 pub mod offscreen;
 pub mod pipeline;
 pub mod plane_scene;
+pub mod plot;
 pub mod reference_sampler;
 pub mod sampler;
 pub mod shaders;
+pub mod sphere;
+pub mod tangent_frames;
 pub mod texture;
+pub mod textured_quad;
 pub mod timer;
+pub mod uv_projection;
 
 pub use ash::vk;
 pub use buffer::{Buffer, MemoryLocation};
@@ -38,6 +47,7 @@ pub use descriptors::{Binding, DescriptorSet};
 pub use device::{Device, DeviceConfig};
 pub use error::{Error, Result};
 pub use image::{Image, ImageDesc};
+pub use image_view::ImageView;
 pub use instance::Validation;
 pub use mip_chain::{FilterMode, MipChain};
 pub use offscreen::OffscreenTarget;
