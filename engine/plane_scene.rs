@@ -162,6 +162,37 @@ impl<'a> PlaneScene<'a> {
         })
     }
 
+    /// The descriptor set that hands this scene's texture and `sampler` to the shader.
+    pub fn descriptor_set(&self, sampler: &Sampler) -> Result<DescriptorSet> {
+        DescriptorSet::new(
+            &self.device,
+            "plane set",
+            &[Binding::Texture {
+                view: self.texture.view,
+                sampler: sampler.raw,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+            }],
+        )
+    }
+
+    /// Draws one frame with `set` (from [`PlaneScene::descriptor_set`]) into the target and
+    /// returns its GPU milliseconds (timestamps around the pass). Read the image with
+    /// `self.target.read_rgba8()`.
+    pub fn frame(&self, set: &DescriptorSet, shading: Shading) -> Result<f64> {
+        let (w, h) = self.target.size();
+        let (pipeline, max_aniso) = match shading {
+            Shading::Hardware => (&self.hardware, 1.0),
+            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+        };
+        let push = self.camera.push(w, h, max_aniso);
+        self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
+            pipeline.bind(cmd, Some(set.set));
+            pipeline.push(cmd, &push);
+            crate::commands::draw(&self.device, cmd, 3);
+            Ok(())
+        })
+    }
+
     /// Renders `frames` times (the first `warmup` untimed, to let lavapipe compile the shader),
     /// reads the image back and returns it with the GPU milliseconds of each timed frame.
     pub fn render_timed(
@@ -171,29 +202,10 @@ impl<'a> PlaneScene<'a> {
         warmup: u32,
         frames: u32,
     ) -> Result<(image::RgbaImage, Vec<f64>)> {
-        let set = DescriptorSet::new(
-            &self.device,
-            "plane set",
-            &[Binding::Texture {
-                view: self.texture.view,
-                sampler: sampler.raw,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-            }],
-        )?;
-        let (w, h) = self.target.size();
-        let (pipeline, max_aniso) = match shading {
-            Shading::Hardware => (&self.hardware, 1.0),
-            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
-        };
-        let push = self.camera.push(w, h, max_aniso);
+        let set = self.descriptor_set(sampler)?;
         let mut times = Vec::new();
         for frame in 0..warmup + frames.max(1) {
-            let ms = self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
-                pipeline.bind(cmd, Some(set.set));
-                pipeline.push(cmd, &push);
-                crate::commands::draw(&self.device, cmd, 3);
-                Ok(())
-            })?;
+            let ms = self.frame(&set, shading)?;
             if frame >= warmup {
                 times.push(ms);
             }

@@ -18,11 +18,10 @@
 //!
 //! ## Output (in `out/report/`)
 //! - `filtering.csv` (`config,gpu_ms,flip_mean,psnr_db`), `filtering.md` (the same as a
-//!   Markdown table), `filtering.png` (scatter: GPU ms across, grid every 10 ms; FLIP up, grid every 0.01;
-//!   colours in `docs/sampling.md`),
+//!   Markdown table), `filtering.png` (error against GPU time, one colour per family),
 //!   `ground_truth.png` and one `plane_<config>.png` per configuration.
 //! - `mipgen.csv` (`image,method,where,ms,level,width,height,rmse_codes,max_err_codes`),
-//!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, grid every 5; one line per method).
+//!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, one line per method).
 //!
 //! ## Try this
 //! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
@@ -39,8 +38,8 @@ use parvo::lesson::{self, save_png, CommonArgs};
 use parvo::metrics::{flip_mean, psnr_db};
 use parvo::mip_chain::{self, area_reference, FilterMode, MipChain};
 use parvo::plane_scene::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::plot::{self, PlotSpec, Series};
 use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
-use plotters::prelude::*;
 
 #[allow(dead_code)] // only the blit loop and its upload are used here
 #[path = "06_mipmaps.rs"]
@@ -66,40 +65,38 @@ struct Args {
 /// Untimed frames before timing: the first pays shader compilation, the next settle caches.
 const WARMUP: u32 = 3;
 
+/// The plot's series, one per family of configurations.
+const FAMILIES: [&str; 5] =
+    ["no mipmaps", "mip modes 1-3", "trilinear", "hardware anisotropy x2-x16", "shader anisotropy x2-x16"];
+
 /// One configuration of the scene.
 struct Config {
     name: &'static str,
     sampler: SamplerDesc,
     shading: Shading,
-    /// Plot colour (the family: no mips, mip modes, trilinear, hardware, shader anisotropy).
-    colour: RGBColor,
+    /// Plot series (the family: no mips, mip modes, trilinear, hardware, shader anisotropy).
+    family: &'static str,
 }
 
 fn configs() -> Vec<Config> {
     let tri = SamplerDesc::LINEAR_MIPMAP_LINEAR;
-    let c = |name, sampler, shading, colour| Config { name, sampler, shading, colour };
-    let (red, blue, green, orange, purple) = (
-        RGBColor(220, 40, 40),
-        RGBColor(40, 90, 220),
-        RGBColor(30, 160, 60),
-        RGBColor(240, 140, 0),
-        RGBColor(150, 50, 180),
-    );
+    let c = |name, sampler, shading, family| Config { name, sampler, shading, family };
+    let [no_mips, mip_modes, trilinear, hardware, shader] = FAMILIES;
     vec![
-        c("nearest_no_mips", SamplerDesc::NEAREST, Shading::Hardware, red),
-        c("linear_no_mips", SamplerDesc::LINEAR, Shading::Hardware, red),
-        c("nearest_mipmap_nearest", SamplerDesc::NEAREST_MIPMAP_NEAREST, Shading::Hardware, blue),
-        c("linear_mipmap_nearest", SamplerDesc::LINEAR_MIPMAP_NEAREST, Shading::Hardware, blue),
-        c("nearest_mipmap_linear", SamplerDesc::NEAREST_MIPMAP_LINEAR, Shading::Hardware, blue),
-        c("trilinear (linear_mipmap_linear)", tri, Shading::Hardware, green),
-        c("hw_aniso_x2", SamplerDesc { anisotropy: Some(2.0), ..tri }, Shading::Hardware, orange),
-        c("hw_aniso_x4", SamplerDesc { anisotropy: Some(4.0), ..tri }, Shading::Hardware, orange),
-        c("hw_aniso_x8", SamplerDesc { anisotropy: Some(8.0), ..tri }, Shading::Hardware, orange),
-        c("hw_aniso_x16", SamplerDesc { anisotropy: Some(16.0), ..tri }, Shading::Hardware, orange),
-        c("shader_aniso_x2", tri, Shading::ShaderAnisotropic(2), purple),
-        c("shader_aniso_x4", tri, Shading::ShaderAnisotropic(4), purple),
-        c("shader_aniso_x8", tri, Shading::ShaderAnisotropic(8), purple),
-        c("shader_aniso_x16", tri, Shading::ShaderAnisotropic(16), purple),
+        c("nearest_no_mips", SamplerDesc::NEAREST, Shading::Hardware, no_mips),
+        c("linear_no_mips", SamplerDesc::LINEAR, Shading::Hardware, no_mips),
+        c("nearest_mipmap_nearest", SamplerDesc::NEAREST_MIPMAP_NEAREST, Shading::Hardware, mip_modes),
+        c("linear_mipmap_nearest", SamplerDesc::LINEAR_MIPMAP_NEAREST, Shading::Hardware, mip_modes),
+        c("nearest_mipmap_linear", SamplerDesc::NEAREST_MIPMAP_LINEAR, Shading::Hardware, mip_modes),
+        c("trilinear (linear_mipmap_linear)", tri, Shading::Hardware, trilinear),
+        c("hw_aniso_x2", SamplerDesc { anisotropy: Some(2.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x4", SamplerDesc { anisotropy: Some(4.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x8", SamplerDesc { anisotropy: Some(8.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x16", SamplerDesc { anisotropy: Some(16.0), ..tri }, Shading::Hardware, hardware),
+        c("shader_aniso_x2", tri, Shading::ShaderAnisotropic(2), shader),
+        c("shader_aniso_x4", tri, Shading::ShaderAnisotropic(4), shader),
+        c("shader_aniso_x8", tri, Shading::ShaderAnisotropic(8), shader),
+        c("shader_aniso_x16", tri, Shading::ShaderAnisotropic(16), shader),
     ]
 }
 
@@ -109,7 +106,7 @@ struct Row {
     gpu_ms: f64,
     flip: f32,
     psnr: f64,
-    colour: RGBColor,
+    family: &'static str,
 }
 
 fn write_file(path: &Path, text: &str) -> Result<()> {
@@ -119,45 +116,6 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
         source,
     })?;
     f.write_all(text.as_bytes()).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
-fn plot_error(e: impl std::fmt::Display) -> Error {
-    Error::invalid("plot", e.to_string())
-}
-
-/// A scatter plot without text (no font dependency, see `docs/sampling.md`): x across from 0,
-/// y up from 0, light grid lines every `step.0` in x and `step.1` in y. The Markdown next to
-/// it names the axes and colours.
-fn scatter(path: &Path, points: &[(f64, f64, RGBColor)], lines: &[Vec<(f64, f64)>], step: (f64, f64)) -> Result<()> {
-    let xmax = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.08;
-    let ymax = points.iter().map(|p| p.1).fold(0.0, f64::max) * 1.08;
-    let root = BitMapBackend::new(path, (800, 500)).into_drawing_area();
-    root.fill(&WHITE).map_err(plot_error)?;
-    let mut chart = ChartBuilder::on(&root).margin(24).build_cartesian_2d(0.0..xmax, 0.0..ymax).map_err(plot_error)?;
-    let grey = RGBColor(225, 225, 225);
-    let mut x = step.0;
-    while x < xmax {
-        chart.draw_series(LineSeries::new([(x, 0.0), (x, ymax)], grey)).map_err(plot_error)?;
-        x += step.0;
-    }
-    let mut y = step.1;
-    while y < ymax {
-        chart.draw_series(LineSeries::new([(0.0, y), (xmax, y)], grey)).map_err(plot_error)?;
-        y += step.1;
-    }
-    chart.draw_series(LineSeries::new([(0.0, 0.0), (xmax, 0.0)], BLACK)).map_err(plot_error)?;
-    chart.draw_series(LineSeries::new([(0.0, 0.0), (0.0, ymax)], BLACK)).map_err(plot_error)?;
-    for line in lines {
-        chart.draw_series(LineSeries::new(line.iter().copied(), RGBColor(160, 160, 160))).map_err(plot_error)?;
-    }
-    chart
-        .draw_series(PointSeries::of_element(points.iter().map(|p| (p.0, p.1, p.2)), 6, BLACK, &|(x, y, c), s, _| {
-            EmptyElement::at((x, y)) + Circle::new((0, 0), s, c.filled())
-        }))
-        .map_err(plot_error)?;
-    root.present().map_err(plot_error)?;
     println!("wrote {}", path.display());
     Ok(())
 }
@@ -175,16 +133,35 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
     save_png(&dir.join("ground_truth.png"), &truth)?;
     let all = configs();
+    let samplers: Vec<Sampler> = all
+        .iter()
+        .map(|c| Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT)))
+        .collect::<Result<_>>()?;
+    let sets = samplers.iter().map(|s| scene.descriptor_set(s)).collect::<Result<Vec<_>>>()?;
+    // Round-robin: every round draws every configuration once, so a change in the machine's
+    // load (this is a shared CPU for lavapipe) affects all configurations alike.
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); all.len()];
+    for round in 0..WARMUP + args.frames {
+        for (k, c) in all.iter().enumerate() {
+            let ms = scene.frame(&sets[k], c.shading)?;
+            if round >= WARMUP {
+                times[k].push(ms);
+            }
+        }
+        print!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
+        let _ = std::io::stdout().flush();
+    }
+    println!();
     let mut rows = Vec::new();
     for (i, c) in all.iter().enumerate() {
-        let sampler = Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT))?;
-        let (img, times) = scene.render_timed(&sampler, c.shading, WARMUP, args.frames)?;
+        scene.frame(&sets[i], c.shading)?;
+        let img = scene.target.read_rgba8()?;
         let row = Row {
             name: c.name.into(),
-            gpu_ms: median(&times),
+            gpu_ms: median(&times[i]),
             flip: flip_mean(&truth, &img),
             psnr: psnr_db(&truth, &img),
-            colour: c.colour,
+            family: c.family,
         };
         println!(
             "[{:>2}/{}] {:<34} {:>8.3} GPU ms  FLIP {:.4}  PSNR {:.2} dB",
@@ -201,7 +178,7 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     }
     let mut csv = String::from("config,gpu_ms,flip_mean,psnr_db\n");
     let mut md = format!(
-        "Tilted plane, {}x{} pixels, 256x256 sRGB texture with exact mips, on {}; GPU ms = median of {} frames.\n\n\
+        "Tilted plane, {}x{} pixels, 256x256 sRGB texture with exact mips, on {}; GPU ms = median of {} frames, measured round-robin.\n\n\
          | configuration | GPU ms | FLIP mean (lower is better) | PSNR dB (higher is better) |\n|---|---:|---:|---:|\n",
         size.0,
         size.1,
@@ -215,11 +192,22 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     }
     write_file(&dir.join("filtering.csv"), &csv)?;
     write_file(&dir.join("filtering.md"), &md)?;
-    let points: Vec<(f64, f64, RGBColor)> = rows.iter().map(|r| (r.gpu_ms, f64::from(r.flip), r.colour)).collect();
-    let shader_line: Vec<(f64, f64)> =
-        rows.iter().filter(|r| r.name.starts_with("shader")).map(|r| (r.gpu_ms, f64::from(r.flip))).collect();
-    // Grid: every 10 GPU ms across, every 0.01 FLIP up.
-    scatter(&dir.join("filtering.png"), &points, &[shader_line], (10.0, 0.01))?;
+    let series: Vec<Series> = FAMILIES
+        .iter()
+        .map(|&f| Series {
+            label: f.into(),
+            points: rows.iter().filter(|r| r.family == f).map(|r| (r.gpu_ms, f64::from(r.flip))).collect(),
+            line: f.starts_with("shader"),
+        })
+        .collect();
+    let spec = PlotSpec {
+        title: "Tilted plane: error against GPU time (lavapipe)",
+        x_label: "GPU ms per frame (median)",
+        y_label: "mean FLIP against the supersampled truth",
+        log_x: false,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("filtering.png"), &spec, &series)?;
     Ok(rows)
 }
 
@@ -327,10 +315,8 @@ fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
         (0..blit_levels.len()).map(|l| format!("level {l} RMSE / max")).collect::<Vec<_>>().join(" | "),
         "---:|".repeat(blit_levels.len())
     );
-    let colours = [RGBColor(240, 140, 0), RGBColor(30, 160, 60), RGBColor(220, 40, 40)];
-    let mut lines = Vec::new();
-    let mut points = Vec::new();
-    for (k, (name, place, ms, levels)) in methods.iter().enumerate() {
+    let mut series = Vec::new();
+    for (name, place, ms, levels) in &methods {
         let errs = level_errors(levels, img.as_raw(), extent);
         md += &format!("| {name} ({place}) | {ms:.3} |");
         for (l, (rmse, max)) in errs.iter().enumerate() {
@@ -342,10 +328,13 @@ fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
                 e[1]
             );
             md += &format!(" {rmse:.2} / {max:.1} |");
-            points.push((l as f64, *rmse, colours[k]));
         }
         md += "\n";
-        lines.push(errs.iter().enumerate().map(|(l, e)| (l as f64, e.0)).collect());
+        series.push(Series {
+            label: (*name).into(),
+            points: errs.iter().enumerate().map(|(l, e)| (l as f64, e.0)).collect(),
+            line: true,
+        });
         println!(
             "  {name:<34} {ms:>8.3} ms ({place}); RMSE per level: {}",
             errs.iter().map(|e| format!("{:.2}", e.0)).collect::<Vec<_>>().join(" ")
@@ -363,8 +352,14 @@ fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
     );
     write_file(&dir.join("mipgen.csv"), &csv)?;
     write_file(&dir.join("mipgen.md"), &md)?;
-    // Grid: one column per level, every 5 codes of RMSE up.
-    scatter(&dir.join("mipgen.png"), &points, &lines, (1.0, 5.0))?;
+    let spec = PlotSpec {
+        title: "Mip generation: error of each level (255x127 sRGB)",
+        x_label: "mip level",
+        y_label: "RMSE in 8-bit sRGB codes vs the f64 area reference",
+        log_x: false,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
     Ok(())
 }
 
