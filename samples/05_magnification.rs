@@ -19,6 +19,10 @@
 //! - `out/05_magnification.png`: a 16×16 texture enlarged 16 times, nearest on the left,
 //!   linear on the right.
 //!
+//! ## Erratum
+//! None on this slide (topic 7). The filtering slide's erratum (bicubic reads 16 texels, not
+//! 8) is lesson 08's.
+//!
 //! ## Try this
 //! - `--texels 4`: with only 4×4 texels, linear shows its bilinear "diamonds" between centres.
 //! - `--address repeat` and look at the outer edge of the linear half: the blend now wraps

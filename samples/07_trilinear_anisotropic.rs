@@ -18,8 +18,8 @@
 //! and halves the blur along the major axis, until `N` reaches the footprint's real aspect.
 //!
 //! lavapipe's hardware anisotropy is on/off: every level from 2 to 16 gives the same image
-//! (Mesa 22 ports an elliptical weighted-average filter), at about 14 times the cost of
-//! trilinear. So this lesson also runs the N-sample scheme **written out in the shader**
+//! (Mesa 22 ports an elliptical weighted-average filter), at many times the cost of
+//! trilinear (about 8× at 640×480 on this project's machines, 14× at 1280×720). So this lesson also runs the N-sample scheme **written out in the shader**
 //! (`shaders-glsl/plane.frag`, variant `SHADER_ANISO`) where the levels really differ, and
 //! compares both with trilinear.
 //!
@@ -27,6 +27,11 @@
 //! - `out/07_trilinear.png`: trilinear, sharp near, blurred towards the horizon.
 //! - `out/07_hw_aniso_x2.png` … `x16.png`: the sampler's `anisotropy` field at 2, 4, 8, 16.
 //! - `out/07_shader_aniso_x2.png` … `x16.png`: the N-sample scheme with at most 2 … 16 samples.
+//!
+//! ## Erratum
+//! The slide's RIP-map explanation is a model, not an error, but it is not what GPUs do:
+//! they sample along the footprint (taught here next to it). The filtering slide's erratum,
+//! bicubic reading 16 texels and not 8, is lesson 08's.
 //!
 //! ## Try this
 //! - `--max-aniso 16` only, then compare `07_shader_aniso_x16.png` with `07_trilinear.png`

@@ -251,8 +251,15 @@ fn srgb_code(l: f64) -> f64 {
     255.0 * if l <= 0.0031308 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
 }
 
-fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
-    let img = mip_test_image();
+/// Times and measures the three generators on `img`, appending to the CSV, Markdown and plot.
+fn mipgen(
+    device: &Arc<Device>,
+    args: &Args,
+    img: &image::RgbaImage,
+    csv: &mut String,
+    md: &mut String,
+    series: &mut Vec<Series>,
+) -> Result<()> {
     let (w, h) = img.dimensions();
     let extent = [w, h, 1];
     let format = vk::Format::R8G8B8A8_SRGB;
@@ -307,31 +314,29 @@ fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
         ("cpu_exact_area_linear_light", "cpu", exact_ms, &exact_levels),
         ("cpu_box_on_srgb_codes (mistake)", "cpu", naive_ms, &naive_levels),
     ];
-    let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
-    let mut md = format!(
-        "{w}x{h} sRGB image (the plane texture cropped to odd sizes, plus a one-texel white column); \
+    *md += &format!(
+        "{w}x{h} sRGB image (the plane texture cropped; the odd one has a one-texel white column); \
          error of each level in 8-bit sRGB codes against the f64 area reference computed directly from level 0.\n\n\
          | method | ms | {} |\n|---|---:|{}\n",
         (0..blit_levels.len()).map(|l| format!("level {l} RMSE / max")).collect::<Vec<_>>().join(" | "),
         "---:|".repeat(blit_levels.len())
     );
-    let mut series = Vec::new();
     for (name, place, ms, levels) in &methods {
         let errs = level_errors(levels, img.as_raw(), extent);
-        md += &format!("| {name} ({place}) | {ms:.3} |");
+        *md += &format!("| {name} ({place}) | {ms:.3} |");
         for (l, (rmse, max)) in errs.iter().enumerate() {
             let e = mip_chain::level_extent(w, h, 1, l as u32);
-            csv += &format!(
+            *csv += &format!(
                 "{w}x{h},{},{place},{ms:.4},{l},{},{},{rmse:.4},{max:.4}\n",
                 name.split(' ').next().unwrap_or(name),
                 e[0],
                 e[1]
             );
-            md += &format!(" {rmse:.2} / {max:.1} |");
+            *md += &format!(" {rmse:.2} / {max:.1} |");
         }
-        md += "\n";
+        *md += "\n";
         series.push(Series {
-            label: (*name).into(),
+            label: format!("{name}, {w}x{h}"),
             points: errs.iter().enumerate().map(|(l, e)| (l as f64, e.0)).collect(),
             line: true,
         });
@@ -343,23 +348,13 @@ fn mipgen(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<()> {
     // The one number the bright column is about: the 1×1 level.
     let last = blit_levels.len() - 1;
     let true_mean = area_reference(img.as_raw(), extent, FilterMode::Srgb, last as u32)[0];
-    md += &format!(
+    *md += &format!(
         "\n1x1 level, red channel: reference {:.1}, exact filter {}, blit chain {}, box on sRGB codes {}.\n",
         srgb_code(true_mean[0]),
         exact_levels[last][0],
         blit_levels[last][0],
         naive_levels[last][0]
     );
-    write_file(&dir.join("mipgen.csv"), &csv)?;
-    write_file(&dir.join("mipgen.md"), &md)?;
-    let spec = PlotSpec {
-        title: "Mip generation: error of each level (255x127 sRGB)",
-        x_label: "mip level",
-        y_label: "RMSE in 8-bit sRGB codes vs the f64 area reference",
-        log_x: false,
-        log_y: false,
-    };
-    plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
     Ok(())
 }
 
@@ -372,7 +367,25 @@ fn run(args: Args) -> Result<()> {
         source,
     })?;
     filtering(&device, &args, &dir)?;
-    mipgen(&device, &args, &dir)?;
+    let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
+    let (mut md, mut series) = (String::new(), Vec::new());
+    // An odd-sized image (where the blit chain's single bilinear tap loses texels) and a
+    // power-of-two one (where that tap is exactly the 2×2 box).
+    let pot = image::imageops::crop_imm(&plane_texture(256), 0, 0, 256, 128).to_image();
+    for img in [mip_test_image(), pot] {
+        mipgen(&device, &args, &img, &mut csv, &mut md, &mut series)?;
+        md += "\n";
+    }
+    write_file(&dir.join("mipgen.csv"), &csv)?;
+    write_file(&dir.join("mipgen.md"), &md)?;
+    let spec = PlotSpec {
+        title: "Mip generation: error of each level",
+        x_label: "mip level",
+        y_label: "RMSE in 8-bit sRGB codes vs the f64 area reference",
+        log_x: false,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
     lesson::finish(&device)
 }
 
