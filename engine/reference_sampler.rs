@@ -420,6 +420,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn eight_sub_texel_bits_round_weights_to_256ths() {
+        // Two texels 0 and 1: a linear sample's value is its weight α, so the rounding shows.
+        let image = RefImage { dims: 1, levels: vec![([2, 1, 1], vec![[0.0; 4], [1.0; 4]])] };
+        let mut s = ReferenceSampler::new(SamplerDesc::LINEAR);
+        // u·w − ½ = 0.301: texel 0 weighted 0.699, texel 1 weighted 0.301.
+        let coord = [(0.5 + 0.301) / 2.0, 0.0, 0.0];
+        let exact = s.sample_at_lod(&image, coord, 0.0, [0.0; 3])[0];
+        s.precision.sub_texel_bits = Some(8);
+        let rounded = s.sample_at_lod(&image, coord, 0.0, [0.0; 3])[0];
+        assert!((exact - 0.301).abs() < 1e-9, "{exact}");
+        assert_eq!(rounded * 256.0, (0.301f64 * 256.0).round());
+    }
+
+    #[test]
     fn address_modes_follow_the_spec() {
         use vk::SamplerAddressMode as A;
         let w = |m, i| wrap(m, i, 4);
