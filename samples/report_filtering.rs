@@ -6,7 +6,7 @@
 //! Renders the tilted-plane scene of lessons 06 and 07 with every filtering configuration the
 //! course names (nearest and linear without mipmaps, the four mip modes, trilinear, hardware
 //! anisotropy, the shader's N-sample anisotropy ×2 to ×16), and measures for each:
-//! - **GPU time**: timestamp queries around the draw, the median of 21 frames after 3
+//! - **GPU time**: timestamp queries around the draw, the median of 41 frames after 3
 //!   warm-up frames (the first frame also pays lavapipe's shader compilation);
 //! - **error** against the supersampled ground truth (`plane_scene::ground_truth`: up to
 //!   32×32 samples of level 0 over each pixel's exact footprint), as mean FLIP (perceptual,
@@ -58,7 +58,7 @@ struct Args {
     #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(64..=4096))]
     height: u32,
     /// Timed frames per configuration (the median is reported; at least 20).
-    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u32).range(20..=1000))]
+    #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u32).range(20..=1000))]
     frames: u32,
 }
 
