@@ -317,6 +317,11 @@ fn run(args: Args) -> Result<()> {
     save_png(&out.join("06_chain_256x64.png"), &chain_strip(&chain))?;
 
     let texture = plane_texture_image(&device, &args.mipgen, false)?;
+    let plane = mip_chain::memory(256, 256, 1, 4);
+    println!(
+        "plane texture 256x256 RGBA8: {} bytes alone, {} with its {} levels; the driver allocated {} bytes",
+        plane.base_bytes, plane.chain_bytes, texture.desc.mip_levels, texture.memory_bytes
+    );
     for (name, desc) in MODES {
         let wanted =
             args.mode == "all" || args.mode.replace('-', "_") == name || (args.mode == "none" && name == "no_mipmaps");

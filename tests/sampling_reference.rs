@@ -25,7 +25,7 @@ use std::sync::Arc;
 
 use common::{assert_clean, lavapipe};
 use parvo::mip_chain::{level_count, FilterMode, MipChain};
-use parvo::reference_sampler::{Perturbation, RefImage, ReferenceSampler};
+use parvo::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageDesc};
 use parvo::{OffscreenTarget, Sampler, SamplerDesc};
 
@@ -134,8 +134,9 @@ fn render_case(
 }
 
 /// Compares a GPU image with the reference sampler for `case`, the reference shifted by
-/// `wrong` (zero for the real check).
-fn compare(tex: &TestTexture, case: &Case, gpu: &[f32], limits: (u32, u32), wrong: Perturbation) -> Outcome {
+/// `shift` (in normalised coordinates; zero for the real check, half a texel for the
+/// deliberately wrong reference).
+fn compare(tex: &TestTexture, case: &Case, gpu: &[f32], limits: (u32, u32), shift: [f64; 3]) -> Outcome {
     let reference = ReferenceSampler::new(case.desc);
     let tolerance = f64::from(lerps(&case.desc, tex.dims)) / 255.0 + 1e-5;
     let f = |v: [f32; 3]| v.map(f64::from);
@@ -145,7 +146,7 @@ fn compare(tex: &TestTexture, case: &Case, gpu: &[f32], limits: (u32, u32), wron
         for x in 0..SIZE {
             let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
             let c: [f64; 3] = std::array::from_fn(|a| o[a] + dx[a] * px + dy[a] * py);
-            let c = [c[0] + wrong.texel[0], c[1] + wrong.texel[1], c[2] + wrong.texel[2]];
+            let c = [c[0] + shift[0], c[1] + shift[1], c[2] + shift[2]];
             let exact = reference.sample(&tex.reference, c, dx, dy);
             let (lo, hi) = reference.bounds(&tex.reference, c, dx, dy, limits.0, limits.1);
             let g = &gpu[((y * SIZE + x) * 4) as usize..][..4];
@@ -283,7 +284,7 @@ fn run_all(device: &Arc<Device>, dims: usize, extent: [u32; 3]) -> Vec<(Case, Ou
     let mut out = Vec::new();
     for case in cases(dims, extent[0] as f32, device.mirror_clamp_supported) {
         let gpu = render_case(device, &tex, &pipeline, &target, &case);
-        let o = compare(&tex, &case, &gpu, bits, Perturbation::default());
+        let o = compare(&tex, &case, &gpu, bits, [0.0; 3]);
         println!(
             "{:<48} max |gpu-ref| {:.5}  outside bounds by {:.5} (tolerance {:.5})  failing pixels {}",
             case.name, o.max_dev, o.max_excess, o.tolerance, o.failures
@@ -351,9 +352,10 @@ fn half_texel_shifted_reference_fails() {
     for name in ["2D mag linear repeat", "2D linear-mipmap-linear lod 1.4"] {
         let case = all.iter().find(|c| c.name == name).unwrap();
         let gpu = render_case(&device, &tex, &pipeline, &target, case);
-        let right = compare(&tex, case, &gpu, bits, Perturbation::default());
+        let right = compare(&tex, case, &gpu, bits, [0.0; 3]);
         assert_eq!(right.failures, 0, "{name} must pass unshifted");
-        let half = Perturbation { texel: [0.5 / 32.0, 0.0, 0.0], lod: 0.0 };
+        // Half a texel of the 32-texel level 0, in normalised coordinates.
+        let half = [0.5 / 32.0, 0.0, 0.0];
         let wrong = compare(&tex, case, &gpu, bits, half);
         println!("{name}: half-texel-shifted reference fails in {} of {} pixels", wrong.failures, SIZE * SIZE);
         assert!(wrong.failures > (SIZE * SIZE / 2) as usize, "{name}: only {} pixels failed", wrong.failures);
