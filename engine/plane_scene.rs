@@ -40,12 +40,14 @@ pub struct PlaneCamera {
     /// The plane ends at this distance from the eye (beyond it: sky). Keeping it finite keeps
     /// the farthest footprints a few dozen texels long, so the ground truth stays exact.
     pub far: f32,
+    /// How far the camera has moved forward (world units): animating it shows flicker.
+    pub forward: f32,
 }
 
 impl PlaneCamera {
     /// The course's classic view: low camera, looking slightly down, plane to a far horizon.
     pub const CLASSIC: PlaneCamera =
-        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 40.0 };
+        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 40.0, forward: 0.0 };
 
     /// The texture coordinate seen at the continuous pixel position `(x, y)` of a
     /// `width`×`height` image (pixel centres are at `+0.5`), or `None` for sky.
@@ -65,14 +67,14 @@ impl PlaneCamera {
             return None;
         }
         let s = f64::from(self.repeats_per_unit);
-        Some([w[0] * t * s, w[2] * t * s])
+        Some([w[0] * t * s, (w[2] * t + f64::from(self.forward)) * s])
     }
 
     fn push(&self, width: u32, height: u32, max_aniso: f32) -> PlanePush {
         let tan = (self.fov_y_deg.to_radians() * 0.5).tan();
         PlanePush {
             camera: [self.height, tan, width as f32 / height as f32, self.pitch_deg.to_radians()],
-            plane: [self.repeats_per_unit, self.far, max_aniso, 0.0],
+            plane: [self.repeats_per_unit, self.far, max_aniso, self.forward],
             target: [width as f32, height as f32, 0.0, 0.0],
             sky: SKY_LINEAR,
         }

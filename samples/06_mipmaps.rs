@@ -29,6 +29,9 @@
 //!   blue, …) and `linear-mipmap-nearest`: sharp bands where the level switches (the slide's
 //!   "visible boundary between mip levels"). `06_tinted_trilinear.png`: the same with
 //!   `linear-mipmap-linear`, where the bands blend smoothly.
+//! - `out/06_flicker.png`: flicker in a still picture: how much each pixel changes when the
+//!   camera moves forward by about one texel, without mipmaps (left: the far plane
+//!   sparkles) and with trilinear (right: almost black).
 //! - `out/06_chain_256x64.png`: the slide's non-square 256×64 chain, read back from the GPU
 //!   level by level and laid side by side (256×64, 128×32, …, 2×1, 1×1).
 //!
@@ -293,9 +296,47 @@ pub fn render_plane(
     sampler: SamplerDesc,
     size: (u32, u32),
 ) -> Result<image::RgbaImage> {
-    let scene = PlaneScene::new(device, texture, size, PlaneCamera::CLASSIC)?;
+    render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)
+}
+
+/// [`render_plane`] from any camera.
+pub fn render_plane_from(
+    device: &Arc<Device>,
+    texture: &Image,
+    sampler: SamplerDesc,
+    size: (u32, u32),
+    camera: PlaneCamera,
+) -> Result<image::RgbaImage> {
+    let scene = PlaneScene::new(device, texture, size, camera)?;
     let sampler = Sampler::new(device, "plane sampler", sampler.with_address(vk::SamplerAddressMode::REPEAT))?;
     scene.render(&sampler, Shading::Hardware)
+}
+
+/// Flicker, made visible in a still picture: the plane drawn twice, the camera moved forward
+/// by `step` world units in between (0.01 is about one texel: a tiny move). Returns the
+/// per-pixel change (×4, as grey) and its mean over the upper half of the image (the far
+/// plane and the sky) in 8-bit levels. Without mipmaps far pixels jump to unrelated texels
+/// (the slide's flicker); with mipmaps they change about as little as the camera moved.
+pub fn flicker(
+    device: &Arc<Device>,
+    texture: &Image,
+    sampler: SamplerDesc,
+    size: (u32, u32),
+    step: f32,
+) -> Result<(image::RgbaImage, f64)> {
+    let a = render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)?;
+    let b = render_plane_from(device, texture, sampler, size, PlaneCamera { forward: step, ..PlaneCamera::CLASSIC })?;
+    let mut far = (0.0f64, 0u64);
+    let diff = image::RgbaImage::from_fn(size.0, size.1, |x, y| {
+        let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
+        let d = (0..3).map(|c| i32::from(p[c]).abs_diff(i32::from(q[c]))).max().unwrap_or(0);
+        if y < size.1 / 2 {
+            far = (far.0 + f64::from(d), far.1 + 1);
+        }
+        let g = (d * 4).min(255) as u8;
+        image::Rgba([g, g, g, 255])
+    });
+    Ok((diff, far.0 / far.1.max(1) as f64))
 }
 
 fn run(args: Args) -> Result<()> {
@@ -331,6 +372,15 @@ fn run(args: Args) -> Result<()> {
         let img = render_plane(&device, &texture, SamplerDesc { lod_bias: args.lod_bias, ..desc }, size)?;
         save_png(&out.join(format!("06_{name}.png")), &img)?;
     }
+    // Flicker: the change between two frames a tiny camera step apart.
+    let (none, none_change) = flicker(&device, &texture, SamplerDesc::NEAREST, size, 0.01)?;
+    let (tri, tri_change) = flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, size, 0.01)?;
+    println!(
+        "a camera step of 0.01 changes the far half by {none_change:.2} levels per pixel without mipmaps, \
+         {tri_change:.2} with trilinear"
+    );
+    save_png(&out.join("06_flicker.png"), &lesson::grid(&[&none, &tri], 2))?;
+
     let tinted = plane_texture_image(&device, "exact", true)?;
     let bias = args.lod_bias;
     let img =

@@ -13,7 +13,7 @@ layout(set = 0, binding = 0) uniform sampler2D tex;
 
 layout(push_constant) uniform Push {
     vec4 camera; // height above the plane, tan(fov_y / 2), aspect (w / h), pitch (radians, down)
-    vec4 plane;  // texture repeats per world unit, far distance, max anisotropy (shader), unused
+    vec4 plane;  // texture repeats per world unit, far distance, max anisotropy (shader), camera forward
     vec4 target; // width, height, unused, unused
     vec4 sky;    // colour above the horizon (linear)
 } push;
@@ -31,7 +31,7 @@ void main() {
     // t is clamped at twice the far distance: above the horizon it would grow without bound,
     // and the huge derivatives there make an anisotropic filter walk enormous footprints.
     float t = min(push.camera.x / max(-w.y, 1e-6), 2.0 * push.plane.y);
-    vec2 uv = vec2(w.x, w.z) * t * push.plane.x;
+    vec2 uv = (vec2(w.x, w.z) * t + vec2(0.0, push.plane.w)) * push.plane.x;
     bool hit = w.y < 0.0 && t * length(w) <= push.plane.y;
 #ifdef HARDWARE
     vec4 c = texture(tex, uv);

@@ -36,6 +36,21 @@ fn screenshots_of_the_four_modes() {
     assert_clean(&device);
 }
 
+/// Mipmapping removes the flicker: a camera step of about one texel changes the far half of
+/// the picture several times more without mipmaps than with trilinear filtering.
+#[test]
+fn mipmaps_remove_the_flicker() {
+    let device = lavapipe();
+    let texture = lesson06::plane_texture_image(&device, "blit", false).unwrap();
+    let (none, none_change) = lesson06::flicker(&device, &texture, SamplerDesc::NEAREST, SIZE, 0.01).unwrap();
+    let (tri, tri_change) =
+        lesson06::flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE, 0.01).unwrap();
+    println!("far-half change per pixel: no mipmaps {none_change:.2} levels, trilinear {tri_change:.2}");
+    assert!(none_change > 3.0 * tri_change, "no mipmaps {none_change} vs trilinear {tri_change}");
+    check_screenshot("06_flicker", &parvo::lesson::grid(&[&none, &tri], 2), PLANE);
+    assert_clean(&device);
+}
+
 /// Mipmapping removes the noise: against the supersampled ground truth, trilinear is much
 /// closer than no mipmaps.
 #[test]
