@@ -81,15 +81,44 @@ struct Args {
     height: u32,
 }
 
-/// The four modes of the slide plus "no mipmaps", in slide order, with file names.
-/// The names are OpenGL's (filter, then mip selection); see the erratum above.
-pub const MODES: [(&str, SamplerDesc); 5] = [
-    ("no_mipmaps", SamplerDesc::NEAREST),
-    ("nearest_mipmap_nearest", SamplerDesc::NEAREST_MIPMAP_NEAREST),
-    ("linear_mipmap_nearest", SamplerDesc::LINEAR_MIPMAP_NEAREST),
-    ("nearest_mipmap_linear", SamplerDesc::NEAREST_MIPMAP_LINEAR),
-    ("linear_mipmap_linear", SamplerDesc::LINEAR_MIPMAP_LINEAR),
-];
+/// A sampler for the plane with every field written out. Only three fields choose the mode:
+/// `min_filter` (nearest or bilinear *inside* a level), `mipmap_mode` (the nearest level, or
+/// a blend of the two nearest) and `max_lod` (0 = level 0 only, i.e. no mipmapping).
+pub const fn mode_sampler(min_filter: vk::Filter, mipmap_mode: vk::SamplerMipmapMode, max_lod: f32) -> SamplerDesc {
+    SamplerDesc {
+        // Near the camera the plane is magnified; use the same filter there, as the
+        // engine's presets do, so each image shows one filter.
+        mag_filter: min_filter,
+        min_filter,
+        mipmap_mode,
+        // The texture tiles the plane.
+        address: [vk::SamplerAddressMode::REPEAT; 3],
+        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+        anisotropy: None,
+        lod_bias: 0.0,
+        min_lod: 0.0,
+        max_lod,
+    }
+}
+
+/// The four modes of the slide plus "no mipmaps", in slide order, with file names. The names
+/// are OpenGL's (filter, then mip selection); the slide swaps modes 2 and 3 (see above).
+pub const MODES: [(&str, SamplerDesc); 5] = {
+    use vk::Filter as F;
+    use vk::SamplerMipmapMode as M;
+    [
+        // max_lod 0: the sampler never leaves level 0, whatever the footprint.
+        ("no_mipmaps", mode_sampler(F::NEAREST, M::NEAREST, 0.0)),
+        // Slide mode 1, GL_NEAREST_MIPMAP_NEAREST.
+        ("nearest_mipmap_nearest", mode_sampler(F::NEAREST, M::NEAREST, vk::LOD_CLAMP_NONE)),
+        // Slide mode 2 (the slide: "nearest-mipmap-linear"), GL_LINEAR_MIPMAP_NEAREST.
+        ("linear_mipmap_nearest", mode_sampler(F::LINEAR, M::NEAREST, vk::LOD_CLAMP_NONE)),
+        // Slide mode 3 (the slide: "linear-mipmap-nearest"), GL_NEAREST_MIPMAP_LINEAR.
+        ("nearest_mipmap_linear", mode_sampler(F::NEAREST, M::LINEAR, vk::LOD_CLAMP_NONE)),
+        // Slide mode 4, GL_LINEAR_MIPMAP_LINEAR: trilinear.
+        ("linear_mipmap_linear", mode_sampler(F::LINEAR, M::LINEAR, vk::LOD_CLAMP_NONE)),
+    ]
+};
 
 /// Records the classic mip-generation loop: level `i` is a linearly filtered blit of level
 /// `i − 1`, for every level of `image`. On entry every level is in `TRANSFER_DST_OPTIMAL`

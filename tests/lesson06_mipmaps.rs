@@ -36,6 +36,23 @@ fn screenshots_of_the_four_modes() {
     assert_clean(&device);
 }
 
+/// The lesson's field-by-field samplers are the engine's named presets (whose docs carry
+/// the slide's, OpenGL's and Vulkan's names), with REPEAT addressing.
+#[test]
+fn lesson_modes_are_the_engine_presets() {
+    let repeat = parvo::vk::SamplerAddressMode::REPEAT;
+    let presets = [
+        SamplerDesc::NEAREST,
+        SamplerDesc::NEAREST_MIPMAP_NEAREST,
+        SamplerDesc::LINEAR_MIPMAP_NEAREST,
+        SamplerDesc::NEAREST_MIPMAP_LINEAR,
+        SamplerDesc::LINEAR_MIPMAP_LINEAR,
+    ];
+    for ((name, desc), preset) in lesson06::MODES.iter().zip(presets) {
+        assert_eq!(*desc, preset.with_address(repeat), "{name}");
+    }
+}
+
 /// Mipmapping removes the flicker: a camera step of about one texel changes the far half of
 /// the picture several times more without mipmaps than with trilinear filtering.
 #[test]
