@@ -331,9 +331,7 @@ impl ReferenceSampler {
         }
         acc
     }
-}
 
-impl ReferenceSampler {
     /// The CTS-style acceptance range of [`ReferenceSampler::sample_anisotropic`]: for each of
     /// the `N` samples along the major axis, the range over texel shifts `{−ε, 0, +ε}` per
     /// axis and LOD shifts `{−δ, 0, +δ}` (as in [`ReferenceSampler::bounds`]), averaged.
