@@ -400,6 +400,14 @@ pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::I
                 &[region],
             )
         };
+        // The copy's writes must be made visible to the host before we read the buffer: a
+        // fence wait alone covers device accesses only.
+        crate::commands::memory_barrier(
+            device,
+            cmd,
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+            (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+        );
         // Back to the caller's layout; later shader reads wait for the copy's read to finish.
         image.barrier(
             cmd,
