@@ -40,12 +40,14 @@ pub struct PlaneCamera {
     /// The plane ends at this distance from the eye (beyond it: sky). Keeping it finite keeps
     /// the farthest footprints a few dozen texels long, so the ground truth stays exact.
     pub far: f32,
+    /// How far the camera has moved forward (world units): animating it shows flicker.
+    pub forward: f32,
 }
 
 impl PlaneCamera {
     /// The course's classic view: low camera, looking slightly down, plane to a far horizon.
     pub const CLASSIC: PlaneCamera =
-        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 60.0 };
+        PlaneCamera { height: 1.0, fov_y_deg: 60.0, pitch_deg: 18.0, repeats_per_unit: 0.5, far: 40.0, forward: 0.0 };
 
     /// The texture coordinate seen at the continuous pixel position `(x, y)` of a
     /// `width`×`height` image (pixel centres are at `+0.5`), or `None` for sky.
@@ -65,14 +67,14 @@ impl PlaneCamera {
             return None;
         }
         let s = f64::from(self.repeats_per_unit);
-        Some([w[0] * t * s, w[2] * t * s])
+        Some([w[0] * t * s, (w[2] * t + f64::from(self.forward)) * s])
     }
 
     fn push(&self, width: u32, height: u32, max_aniso: f32) -> PlanePush {
         let tan = (self.fov_y_deg.to_radians() * 0.5).tan();
         PlanePush {
             camera: [self.height, tan, width as f32 / height as f32, self.pitch_deg.to_radians()],
-            plane: [self.repeats_per_unit, self.far, max_aniso, 0.0],
+            plane: [self.repeats_per_unit, self.far, max_aniso, self.forward],
             target: [width as f32, height as f32, 0.0, 0.0],
             sky: SKY_LINEAR,
         }
@@ -162,6 +164,37 @@ impl<'a> PlaneScene<'a> {
         })
     }
 
+    /// The descriptor set that hands this scene's texture and `sampler` to the shader.
+    pub fn descriptor_set(&self, sampler: &Sampler) -> Result<DescriptorSet> {
+        DescriptorSet::new(
+            &self.device,
+            "plane set",
+            &[Binding::Texture {
+                view: self.texture.view,
+                sampler: sampler.raw,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+            }],
+        )
+    }
+
+    /// Draws one frame with `set` (from [`PlaneScene::descriptor_set`]) into the target and
+    /// returns its GPU milliseconds (timestamps around the pass). Read the image with
+    /// `self.target.read_rgba8()`.
+    pub fn frame(&self, set: &DescriptorSet, shading: Shading) -> Result<f64> {
+        let (w, h) = self.target.size();
+        let (pipeline, max_aniso) = match shading {
+            Shading::Hardware => (&self.hardware, 1.0),
+            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+        };
+        let push = self.camera.push(w, h, max_aniso);
+        self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
+            pipeline.bind(cmd, Some(set.set));
+            pipeline.push(cmd, &push);
+            crate::commands::draw(&self.device, cmd, 3);
+            Ok(())
+        })
+    }
+
     /// Renders `frames` times (the first `warmup` untimed, to let lavapipe compile the shader),
     /// reads the image back and returns it with the GPU milliseconds of each timed frame.
     pub fn render_timed(
@@ -171,29 +204,10 @@ impl<'a> PlaneScene<'a> {
         warmup: u32,
         frames: u32,
     ) -> Result<(image::RgbaImage, Vec<f64>)> {
-        let set = DescriptorSet::new(
-            &self.device,
-            "plane set",
-            &[Binding::Texture {
-                view: self.texture.view,
-                sampler: sampler.raw,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-            }],
-        )?;
-        let (w, h) = self.target.size();
-        let (pipeline, max_aniso) = match shading {
-            Shading::Hardware => (&self.hardware, 1.0),
-            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
-        };
-        let push = self.camera.push(w, h, max_aniso);
+        let set = self.descriptor_set(sampler)?;
         let mut times = Vec::new();
         for frame in 0..warmup + frames.max(1) {
-            let ms = self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
-                pipeline.bind(cmd, Some(set.set));
-                pipeline.push(cmd, &push);
-                crate::commands::draw(&self.device, cmd, 3);
-                Ok(())
-            })?;
+            let ms = self.frame(&set, shading)?;
             if frame >= warmup {
                 times.push(ms);
             }

@@ -331,6 +331,54 @@ impl ReferenceSampler {
         }
         acc
     }
+
+    /// The CTS-style acceptance range of [`ReferenceSampler::sample_anisotropic`]: for each of
+    /// the `N` samples along the major axis, the range over texel shifts `{−ε, 0, +ε}` per
+    /// axis and LOD shifts `{−δ, 0, +δ}` (as in [`ReferenceSampler::bounds`]), averaged.
+    pub fn anisotropic_bounds(
+        &self,
+        image: &RefImage,
+        coord: [f64; 3],
+        ddx: [f64; 3],
+        ddy: [f64; 3],
+        texel_bits: u32,
+        mip_bits: u32,
+    ) -> ([f64; 4], [f64; 4]) {
+        let (base, eta) = self.lod_base(image, ddx, ddy);
+        let e = image.levels[0].0;
+        let len = |d: [f64; 3]| (0..image.dims).map(|a| (d[a] * f64::from(e[a])).powi(2)).sum::<f64>();
+        let major = if len(ddx) >= len(ddy) { ddx } else { ddy };
+        let n = eta.ceil().max(1.0) as usize;
+        let eps = 1.0 / f64::from(1u32 << texel_bits);
+        let delta = 1.0 / f64::from(1u32 << mip_bits);
+        let (mut lo, mut hi) = ([0.0f64; 4], [0.0f64; 4]);
+        for i in 0..n {
+            let t = (i as f64 + 0.5) / n as f64 - 0.5;
+            let c: [f64; 3] = std::array::from_fn(|a| coord[a] + t * major[a]);
+            let (mut l, mut h) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+            for dl in [-delta, 0.0, delta] {
+                let lambda = self.lod(base, dl);
+                for k in 0..3usize.pow(image.dims as u32) {
+                    let mut shift = [0.0; 3];
+                    let mut rest = k;
+                    for s in shift.iter_mut().take(image.dims) {
+                        *s = [-eps, 0.0, eps][rest % 3];
+                        rest /= 3;
+                    }
+                    let v = self.sample_at_lod(image, c, lambda, shift);
+                    for ch in 0..4 {
+                        l[ch] = l[ch].min(v[ch]);
+                        h[ch] = h[ch].max(v[ch]);
+                    }
+                }
+            }
+            for ch in 0..4 {
+                lo[ch] += l[ch] / n as f64;
+                hi[ch] += h[ch] / n as f64;
+            }
+        }
+        (lo, hi)
+    }
 }
 
 /// The **supersampled ground truth** of one pixel: the mean of `n`×`n` stratified samples of
@@ -368,6 +416,20 @@ pub fn supersample_pixel(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn eight_sub_texel_bits_round_weights_to_256ths() {
+        // Two texels 0 and 1: a linear sample's value is its weight α, so the rounding shows.
+        let image = RefImage { dims: 1, levels: vec![([2, 1, 1], vec![[0.0; 4], [1.0; 4]])] };
+        let mut s = ReferenceSampler::new(SamplerDesc::LINEAR);
+        // u·w − ½ = 0.301: texel 0 weighted 0.699, texel 1 weighted 0.301.
+        let coord = [(0.5 + 0.301) / 2.0, 0.0, 0.0];
+        let exact = s.sample_at_lod(&image, coord, 0.0, [0.0; 3])[0];
+        s.precision.sub_texel_bits = Some(8);
+        let rounded = s.sample_at_lod(&image, coord, 0.0, [0.0; 3])[0];
+        assert!((exact - 0.301).abs() < 1e-9, "{exact}");
+        assert_eq!(rounded * 256.0, (0.301f64 * 256.0).round());
+    }
 
     #[test]
     fn address_modes_follow_the_spec() {

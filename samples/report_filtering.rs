@@ -1,2 +1,395 @@
-//! Work in progress.
-fn main() {}
+//! # Report: filtering speed against error, and mip generation
+//!
+//! **Slides:** Part 1, topics 7 to 10 ("Масштабирование", "MIP-текстурирование",
+//! "Фильтрация"), measured.
+//!
+//! Renders the tilted-plane scene of lessons 06 and 07 with every filtering configuration the
+//! course names (nearest and linear without mipmaps, the four mip modes, trilinear, hardware
+//! anisotropy, the shader's N-sample anisotropy ×2 to ×16), and measures for each:
+//! - **GPU time**: timestamp queries around the draw, the median of 41 frames after 3
+//!   warm-up frames (the first frame also pays lavapipe's shader compilation);
+//! - **error** against the supersampled ground truth (`plane_scene::ground_truth`: up to
+//!   32×32 samples of level 0 over each pixel's exact footprint), as mean FLIP (perceptual,
+//!   0 = identical) and PSNR (dB, higher is better).
+//!
+//! Then it times the two mip generators (lesson 06's GPU blit loop and the engine's exact
+//! area filter, plus the classic mistake of averaging sRGB codes) and measures every level
+//! against an f64 area-filter reference computed directly from level 0.
+//!
+//! ## Output (in `out/report/`)
+//! - `filtering.csv` (`config,gpu_ms,flip_mean,psnr_db`), `filtering.md` (the same as a
+//!   Markdown table), `filtering.png` (error against GPU time, one colour per family),
+//!   `ground_truth.png` and one `plane_<config>.png` per configuration.
+//! - `mipgen.csv` (`image,method,where,ms,level,width,height,rmse_codes,max_err_codes`),
+//!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, one line per method).
+//!
+//! ## Try this
+//! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
+//! - `--frames 50` for steadier medians on a busy machine.
+
+use std::io::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::Parser;
+use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::metrics::{flip_mean, psnr_db};
+use parvo::mip_chain::{self, area_reference, FilterMode, MipChain};
+use parvo::plane_scene::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::plot::{self, PlotSpec, Series};
+use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
+
+#[allow(dead_code)] // only the blit loop and its upload are used here
+#[path = "06_mipmaps.rs"]
+mod lesson06;
+
+/// Speed against error of every filtering configuration, and of mip generation.
+#[derive(Parser, Debug)]
+#[command(about = "Report: filtering speed against error, and mip generation")]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(64..=4096))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(64..=4096))]
+    height: u32,
+    /// Timed frames per configuration (the median is reported; at least 20).
+    #[arg(long, default_value_t = 41, value_parser = clap::value_parser!(u32).range(20..=1000))]
+    frames: u32,
+}
+
+/// Untimed frames before timing: the first pays shader compilation, the next settle caches.
+const WARMUP: u32 = 3;
+
+/// The plot's series, one per family of configurations.
+const FAMILIES: [&str; 5] =
+    ["no mipmaps", "mip modes 1-3", "trilinear", "hardware anisotropy x2-x16", "shader anisotropy x2-x16"];
+
+/// One configuration of the scene.
+struct Config {
+    name: &'static str,
+    sampler: SamplerDesc,
+    shading: Shading,
+    /// Plot series (the family: no mips, mip modes, trilinear, hardware, shader anisotropy).
+    family: &'static str,
+}
+
+fn configs() -> Vec<Config> {
+    let tri = SamplerDesc::LINEAR_MIPMAP_LINEAR;
+    let c = |name, sampler, shading, family| Config { name, sampler, shading, family };
+    let [no_mips, mip_modes, trilinear, hardware, shader] = FAMILIES;
+    vec![
+        c("nearest_no_mips", SamplerDesc::NEAREST, Shading::Hardware, no_mips),
+        c("linear_no_mips", SamplerDesc::LINEAR, Shading::Hardware, no_mips),
+        c("nearest_mipmap_nearest", SamplerDesc::NEAREST_MIPMAP_NEAREST, Shading::Hardware, mip_modes),
+        c("linear_mipmap_nearest", SamplerDesc::LINEAR_MIPMAP_NEAREST, Shading::Hardware, mip_modes),
+        c("nearest_mipmap_linear", SamplerDesc::NEAREST_MIPMAP_LINEAR, Shading::Hardware, mip_modes),
+        c("trilinear (linear_mipmap_linear)", tri, Shading::Hardware, trilinear),
+        c("hw_aniso_x2", SamplerDesc { anisotropy: Some(2.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x4", SamplerDesc { anisotropy: Some(4.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x8", SamplerDesc { anisotropy: Some(8.0), ..tri }, Shading::Hardware, hardware),
+        c("hw_aniso_x16", SamplerDesc { anisotropy: Some(16.0), ..tri }, Shading::Hardware, hardware),
+        c("shader_aniso_x2", tri, Shading::ShaderAnisotropic(2), shader),
+        c("shader_aniso_x4", tri, Shading::ShaderAnisotropic(4), shader),
+        c("shader_aniso_x8", tri, Shading::ShaderAnisotropic(8), shader),
+        c("shader_aniso_x16", tri, Shading::ShaderAnisotropic(16), shader),
+    ]
+}
+
+/// One measured row.
+struct Row {
+    name: String,
+    gpu_ms: f64,
+    flip: f32,
+    psnr: f64,
+    family: &'static str,
+}
+
+fn write_file(path: &Path, text: &str) -> Result<()> {
+    let mut f = std::fs::File::create(path).map_err(|source| Error::Io {
+        action: "cannot create",
+        path: path.into(),
+        source,
+    })?;
+    f.write_all(text.as_bytes()).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> {
+    let size = (args.width, args.height);
+    let tex = plane_texture(256);
+    let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
+    let image =
+        lesson06::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
+    let scene = PlaneScene::new(device, &image, size, PlaneCamera::CLASSIC)?;
+    println!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
+    let t0 = Instant::now();
+    let truth = ground_truth(&PlaneCamera::CLASSIC, &tex, size);
+    println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
+    save_png(&dir.join("ground_truth.png"), &truth)?;
+    let all = configs();
+    let samplers: Vec<Sampler> = all
+        .iter()
+        .map(|c| Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT)))
+        .collect::<Result<_>>()?;
+    let sets = samplers.iter().map(|s| scene.descriptor_set(s)).collect::<Result<Vec<_>>>()?;
+    // Round-robin: every round draws every configuration once, so a change in the machine's
+    // load (this is a shared CPU for lavapipe) affects all configurations alike.
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); all.len()];
+    for round in 0..WARMUP + args.frames {
+        for (k, c) in all.iter().enumerate() {
+            let ms = scene.frame(&sets[k], c.shading)?;
+            if round >= WARMUP {
+                times[k].push(ms);
+            }
+        }
+        print!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
+        let _ = std::io::stdout().flush();
+    }
+    println!();
+    let mut rows = Vec::new();
+    for (i, c) in all.iter().enumerate() {
+        scene.frame(&sets[i], c.shading)?;
+        let img = scene.target.read_rgba8()?;
+        let row = Row {
+            name: c.name.into(),
+            gpu_ms: median(&times[i]),
+            flip: flip_mean(&truth, &img),
+            psnr: psnr_db(&truth, &img),
+            family: c.family,
+        };
+        println!(
+            "[{:>2}/{}] {:<34} {:>8.3} GPU ms  FLIP {:.4}  PSNR {:.2} dB",
+            i + 1,
+            all.len(),
+            row.name,
+            row.gpu_ms,
+            row.flip,
+            row.psnr
+        );
+        let file = c.name.split(' ').next().unwrap_or(c.name);
+        save_png(&dir.join(format!("plane_{file}.png")), &img)?;
+        rows.push(row);
+    }
+    let mut csv = String::from("config,gpu_ms,flip_mean,psnr_db\n");
+    let mut md = format!(
+        "Tilted plane, {}x{} pixels, 256x256 sRGB texture with exact mips, on {}; GPU ms = median of {} frames, measured round-robin.\n\n\
+         | configuration | GPU ms | FLIP mean (lower is better) | PSNR dB (higher is better) |\n|---|---:|---:|---:|\n",
+        size.0,
+        size.1,
+        device.name(),
+        args.frames
+    );
+    for r in &rows {
+        csv +=
+            &format!("{},{:.4},{:.5},{:.3}\n", r.name.split(' ').next().unwrap_or(&r.name), r.gpu_ms, r.flip, r.psnr);
+        md += &format!("| {} | {:.2} | {:.4} | {:.2} |\n", r.name, r.gpu_ms, r.flip, r.psnr);
+    }
+    write_file(&dir.join("filtering.csv"), &csv)?;
+    write_file(&dir.join("filtering.md"), &md)?;
+    let series: Vec<Series> = FAMILIES
+        .iter()
+        .map(|&f| Series {
+            label: f.into(),
+            points: rows.iter().filter(|r| r.family == f).map(|r| (r.gpu_ms, f64::from(r.flip))).collect(),
+            line: f.starts_with("shader"),
+        })
+        .collect();
+    let spec = PlotSpec {
+        title: "Tilted plane: error against GPU time (lavapipe)",
+        x_label: "GPU ms per frame (median)",
+        y_label: "mean FLIP against the supersampled truth",
+        log_x: false,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("filtering.png"), &spec, &series)?;
+    Ok(rows)
+}
+
+/// The test image for mip generation: the plane texture cropped to an odd 255×127, with a
+/// one-texel bright column, so the blit chain meets odd sizes at every level.
+fn mip_test_image() -> image::RgbaImage {
+    let tex = plane_texture(256);
+    let mut img = image::imageops::crop_imm(&tex, 0, 0, 255, 127).to_image();
+    for y in 0..127 {
+        img.put_pixel(100, y, image::Rgba([255, 255, 255, 255]));
+    }
+    img
+}
+
+/// Errors of each level (8-bit sRGB codes) against the f64 area reference, in sRGB codes.
+fn level_errors(levels: &[Vec<u8>], level0: &[u8], extent: [u32; 3]) -> Vec<(f64, f64)> {
+    levels
+        .iter()
+        .enumerate()
+        .map(|(l, bytes)| {
+            let reference = area_reference(level0, extent, FilterMode::Srgb, l as u32);
+            let (mut sum, mut max, mut n) = (0.0f64, 0.0f64, 0u64);
+            for (t, r) in bytes.chunks_exact(4).zip(&reference) {
+                for c in 0..3 {
+                    // The reference's exact sRGB code, unrounded.
+                    let want = srgb_code(r[c]);
+                    let d = f64::from(t[c]) - want;
+                    sum += d * d;
+                    max = max.max(d.abs());
+                    n += 1;
+                }
+            }
+            ((sum / n.max(1) as f64).sqrt(), max)
+        })
+        .collect()
+}
+
+/// Linear light to an unrounded sRGB code 0..=255.
+fn srgb_code(l: f64) -> f64 {
+    let l = l.clamp(0.0, 1.0);
+    255.0 * if l <= 0.0031308 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// Times and measures the three generators on `img`, appending to the CSV, Markdown and plot.
+fn mipgen(
+    device: &Arc<Device>,
+    args: &Args,
+    img: &image::RgbaImage,
+    csv: &mut String,
+    md: &mut String,
+    series: &mut Vec<Series>,
+) -> Result<()> {
+    let (w, h) = img.dimensions();
+    let extent = [w, h, 1];
+    let format = vk::Format::R8G8B8A8_SRGB;
+    println!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
+    // GPU blit chain (lesson 06's loop), timed with timestamps around the loop alone.
+    let image = lesson06::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
+    let timer = GpuTimer::new(device, "blit chain timer")?;
+    let mut times = Vec::new();
+    for frame in 0..WARMUP + args.frames {
+        device.submit_once("timed blit chain", |cmd| {
+            // Every level back to TRANSFER_DST (contents kept: the old layout is not
+            // UNDEFINED), after the previous run's shader-read transitions, so the loop runs
+            // again exactly as the first time.
+            image.barrier(
+                cmd,
+                image.full_range(),
+                (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
+                (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE),
+                (
+                    vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+                    vk::AccessFlags2::TRANSFER_WRITE | vk::AccessFlags2::TRANSFER_READ,
+                ),
+            );
+            timer.start(cmd);
+            lesson06::record_blit_chain(device, cmd, &image);
+            timer.stop(cmd);
+            Ok(())
+        })?;
+        if frame >= WARMUP {
+            times.push(timer.millis()?);
+        }
+    }
+    let blit_ms = median(&times);
+    let blit_levels: Vec<Vec<u8>> = (0..image.desc.mip_levels)
+        .map(|l| mip_chain::read_level(device, &image, l, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))
+        .collect::<Result<_>>()?;
+    // CPU exact filter and the gamma-space mistake, timed on the wall clock (median).
+    let cpu = |mode: FilterMode| -> Result<(f64, Vec<Vec<u8>>)> {
+        let mut times = Vec::new();
+        let mut levels = Vec::new();
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            levels = MipChain::build(img.as_raw(), extent, mode)?.to_bytes();
+            times.push(t0.elapsed().as_secs_f64() * 1e3);
+        }
+        Ok((median(&times), levels))
+    };
+    let (exact_ms, exact_levels) = cpu(FilterMode::Srgb)?;
+    let (naive_ms, naive_levels) = cpu(FilterMode::Unorm)?;
+    let methods = [
+        ("gpu_blit_chain", "gpu", blit_ms, &blit_levels),
+        ("cpu_exact_area_linear_light", "cpu", exact_ms, &exact_levels),
+        ("cpu_box_on_srgb_codes (mistake)", "cpu", naive_ms, &naive_levels),
+    ];
+    *md += &format!(
+        "{w}x{h} sRGB image (the plane texture cropped; the odd one has a one-texel white column); \
+         error of each level in 8-bit sRGB codes against the f64 area reference computed directly from level 0.\n\n\
+         | method | ms | {} |\n|---|---:|{}\n",
+        (0..blit_levels.len()).map(|l| format!("level {l} RMSE / max")).collect::<Vec<_>>().join(" | "),
+        "---:|".repeat(blit_levels.len())
+    );
+    for (name, place, ms, levels) in &methods {
+        let errs = level_errors(levels, img.as_raw(), extent);
+        *md += &format!("| {name} ({place}) | {ms:.3} |");
+        for (l, (rmse, max)) in errs.iter().enumerate() {
+            let e = mip_chain::level_extent(w, h, 1, l as u32);
+            *csv += &format!(
+                "{w}x{h},{},{place},{ms:.4},{l},{},{},{rmse:.4},{max:.4}\n",
+                name.split(' ').next().unwrap_or(name),
+                e[0],
+                e[1]
+            );
+            *md += &format!(" {rmse:.2} / {max:.1} |");
+        }
+        *md += "\n";
+        series.push(Series {
+            label: format!("{name}, {w}x{h}"),
+            points: errs.iter().enumerate().map(|(l, e)| (l as f64, e.0)).collect(),
+            line: true,
+        });
+        println!(
+            "  {name:<34} {ms:>8.3} ms ({place}); RMSE per level: {}",
+            errs.iter().map(|e| format!("{:.2}", e.0)).collect::<Vec<_>>().join(" ")
+        );
+    }
+    // The one number the bright column is about: the 1×1 level.
+    let last = blit_levels.len() - 1;
+    let true_mean = area_reference(img.as_raw(), extent, FilterMode::Srgb, last as u32)[0];
+    *md += &format!(
+        "\n1x1 level, red channel: reference {:.1}, exact filter {}, blit chain {}, box on sRGB codes {}.\n",
+        srgb_code(true_mean[0]),
+        exact_levels[last][0],
+        blit_levels[last][0],
+        naive_levels[last][0]
+    );
+    Ok(())
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let dir = args.common.out.join("report");
+    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+        action: "cannot create folder",
+        path: dir.clone(),
+        source,
+    })?;
+    filtering(&device, &args, &dir)?;
+    let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
+    let (mut md, mut series) = (String::new(), Vec::new());
+    // An odd-sized image (where the blit chain's single bilinear tap loses texels) and a
+    // power-of-two one (where that tap is exactly the 2×2 box).
+    let pot = image::imageops::crop_imm(&plane_texture(256), 0, 0, 256, 128).to_image();
+    for img in [mip_test_image(), pot] {
+        mipgen(&device, &args, &img, &mut csv, &mut md, &mut series)?;
+        md += "\n";
+    }
+    write_file(&dir.join("mipgen.csv"), &csv)?;
+    write_file(&dir.join("mipgen.md"), &md)?;
+    let spec = PlotSpec {
+        title: "Mip generation: error of each level",
+        x_label: "mip level",
+        y_label: "RMSE in 8-bit sRGB codes vs the f64 area reference",
+        log_x: false,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
+    lesson::finish(&device)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    lesson::main(|| run(args))
+}
