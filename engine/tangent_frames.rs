@@ -63,6 +63,18 @@ impl TangentFrame {
     }
 }
 
+/// Parsing a command-line value (`--frame mikktspace`); the error lists the valid names.
+impl std::str::FromStr for TangentFrame {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        TangentFrame::from_name(s).ok_or_else(|| {
+            let names: Vec<&str> = TangentFrame::ALL.iter().map(|f| f.name()).collect();
+            format!("unknown tangent frame {s:?}; one of: {}", names.join(", "))
+        })
+    }
+}
+
 /// A tangent frame: T (east, the map's x), B (north, the map's y), N (up, the map's z).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
@@ -217,5 +229,7 @@ mod tests {
         }
         assert_eq!(TangentFrame::from_name("stable-onb"), Some(TangentFrame::StableOnb));
         assert_eq!(TangentFrame::from_name("nope"), None);
+        assert_eq!("stable-onb".parse(), Ok(TangentFrame::StableOnb));
+        assert!("nope".parse::<TangentFrame>().is_err_and(|e| e.contains("analytic")));
     }
 }

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Instant;
 
 use ash::vk;
 
@@ -9,6 +10,7 @@ use crate::buffer::{Buffer, MemoryLocation};
 use crate::device::Device;
 use crate::error::{Error, Result};
 use crate::image::{texel_size, Image, ImageDesc};
+use crate::mip_chain::{FilterMode, MipChain};
 
 /// Reads and decodes an image file, with errors that name the file.
 fn decode(path: &Path) -> Result<image::DynamicImage> {
@@ -146,4 +148,33 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
 pub fn upload_rgba8(device: &Arc<Device>, name: &str, img: &image::RgbaImage, format: vk::Format) -> Result<Image> {
     let desc = ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED);
     upload(device, desc, &[img.as_raw()])
+}
+
+/// Uploads an 8-bit RGBA picture as a 2D texture of `format` with its full mip chain, built
+/// on the CPU by the exact area filter ([`MipChain`]) in `mode`: [`FilterMode::Srgb`] averages
+/// sRGB colour in linear light, [`FilterMode::NormalMap`] averages the vectors and
+/// renormalises them, [`FilterMode::Unorm`] takes plain averages (masks, data). Level 0 is
+/// uploaded exactly as given, so the GPU's level 0 is the image any CPU reference samples.
+/// The image is `SAMPLED` plus `extra_usage` (e.g. `TRANSFER_SRC` to read levels back) and
+/// ends in `SHADER_READ_ONLY_OPTIMAL`. Returns it with the CPU milliseconds the chain took
+/// (building it, not uploading it).
+pub fn upload_with_mips(
+    device: &Arc<Device>,
+    name: &str,
+    img: &image::RgbaImage,
+    format: vk::Format,
+    mode: FilterMode,
+    extra_usage: vk::ImageUsageFlags,
+) -> Result<(Image, f64)> {
+    let start = Instant::now();
+    let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
+    let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut levels: Vec<&[u8]> = vec![img.as_raw()];
+    levels.extend(smaller.iter().map(Vec::as_slice));
+    let desc = ImageDesc {
+        mip_levels: levels.len() as u32,
+        ..ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED | extra_usage)
+    };
+    Ok((upload(device, desc, &levels)?, ms))
 }

@@ -43,7 +43,7 @@ use parvo::icosphere::Icosphere;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
 use parvo::uv_projection::{project_all, split_seam, Projection};
 use parvo::{shaders, texture, vk, Binding, Buffer, DescriptorSet, Device, FilterMode, GraphicsDesc, GraphicsPipeline};
-use parvo::{Image, ImageDesc, MipChain, OffscreenTarget, Result, Sampler, SamplerDesc};
+use parvo::{Image, ImageDesc, OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 02: projected texture coordinates on the CPU and per pixel.
 #[derive(Parser, Debug)]
@@ -149,16 +149,21 @@ impl ProjectionScene {
     /// Uploads the textures (with full mip chains), builds the pipelines and a target.
     pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
         let unorm = vk::Format::R8G8B8A8_UNORM;
-        let grid = grid_texture();
-        let chain = MipChain::build(grid.as_raw(), [256, 256, 1], FilterMode::Unorm)?;
-        let levels = chain.to_bytes();
-        let levels_n = chain.levels.len() as u32; // 9 for 256×256: 256, 128, ..., 1
-        let desc = |name: &str| ImageDesc {
+        // The grid with its full mip chain; UNORM, so each level is a plain average.
+        let (grid_image, _) = texture::upload_with_mips(
+            device,
+            "uv grid",
+            &grid_texture(),
+            unorm,
+            FilterMode::Unorm,
+            vk::ImageUsageFlags::empty(),
+        )?;
+        let levels_n = grid_image.desc.mip_levels; // 9 for 256×256: 256, 128, ..., 1
+                                                   // The level-coded texture has as many levels, each filled with its own colour.
+        let desc = ImageDesc {
             mip_levels: levels_n,
-            ..ImageDesc::new_2d(name, 256, 256, unorm, vk::ImageUsageFlags::SAMPLED)
+            ..ImageDesc::new_2d("level-coded", 256, 256, unorm, vk::ImageUsageFlags::SAMPLED)
         };
-        let grid_image =
-            texture::upload(device, desc("uv grid"), &levels.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
         let coded: Vec<Vec<u8>> = (0..levels_n)
             .map(|l| {
                 let side = (256 >> l) as usize;
@@ -166,8 +171,7 @@ impl ProjectionScene {
                 [r, g, b, 255].repeat(side * side)
             })
             .collect();
-        let level_image =
-            texture::upload(device, desc("level-coded"), &coded.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
+        let level_image = texture::upload(device, desc, &coded.iter().map(|l| l.as_slice()).collect::<Vec<_>>())?;
         // Trilinear with REPEAT: u = 1.02 (a duplicated seam vertex) reads u = 0.02.
         let trilinear = Sampler::new(
             device,

@@ -28,6 +28,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
+use parvo::normal_truth;
 use parvo::plot::{write_png, PlotSpec, Series};
 use parvo::sphere::{SphereMesh, VertexLayout};
 use parvo::tangent_frames::TangentFrame;
@@ -77,19 +78,20 @@ fn main() -> ExitCode {
         // ---- Tangent frames: speed and accuracy --------------------------------------------
         let opts = accuracy_view();
         let textures = task6::load_textures(&device, &opts)?;
-        let truth = task6::reference_normals(&opts, &textures.normal_map_rgba);
-        let on_mesh = task6::reference_normals_on_mesh(&opts, &textures.normal_map_rgba)?;
+        let truth = normal_truth::reference_normals(&opts.view(), &textures.normal_map_rgba);
+        let on_mesh =
+            normal_truth::reference_normals_on_mesh(&opts.view(), opts.earth_segments()?, &textures.normal_map_rgba)?;
         let mut csv = String::from("variant,gpu_ms,mean_deg,p95_deg,max_deg,nan_pixels\n");
         // The same, against the truth as this mesh samples it: the frame's own error. Its
         // first row is the mesh's share, common to all frames.
-        let m = task6::compare_references(&on_mesh, &truth);
+        let m = normal_truth::compare_references(&on_mesh, &truth);
         let mut frame_only = String::from("variant,mean_deg,p95_deg,max_deg,nan_pixels\n");
         let _ = writeln!(frame_only, "mesh_sampling,{:.3},{:.3},{:.3},0", m.mean_deg, m.p95_deg, m.max_deg);
         println!("{:<12} {:>8} {:>9} {:>8} {:>8} {:>5}", "variant", "gpu_ms", "mean_deg", "p95_deg", "max_deg", "nan");
         for frame in TangentFrame::ALL {
             let (normals, times) = task6::render_normals(&device, &opts, &textures, frame, WARM_UP + TIMED)?;
-            let s = task6::compare_normals(&normals, &truth);
-            let f = task6::compare_normals(&normals, &on_mesh);
+            let s = normal_truth::compare_normals(&normals, &truth);
+            let f = normal_truth::compare_normals(&normals, &on_mesh);
             let _ = writeln!(
                 frame_only,
                 "{},{:.3},{:.3},{:.3},{}",
@@ -130,7 +132,7 @@ fn main() -> ExitCode {
             let mut o = opts.clone();
             o.segments = Some(segments);
             let (normals, _) = task6::render_normals(&device, &o, &textures, TangentFrame::Analytic, 1)?;
-            let s = task6::compare_normals(&normals, &truth);
+            let s = normal_truth::compare_normals(&normals, &truth);
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let _ = writeln!(conv, "{segments},{triangles},{:.3},{:.3},{:.3}", s.mean_deg, s.p95_deg, s.max_deg);
             conv_mean.push((f64::from(triangles), s.mean_deg));
@@ -158,7 +160,7 @@ fn main() -> ExitCode {
         let mut opts = task6::Options::defaults();
         opts.width = 512;
         opts.height = 512;
-        let truth = task6::reference_diffuse(&opts);
+        let truth = normal_truth::reference_diffuse(&opts.view(), opts.light());
         let mut csv = String::from(
             "segments,triangles,per_vertex_gpu_ms,per_vertex_mean_err,per_vertex_max_err,per_pixel_gpu_ms,per_pixel_mean_err,per_pixel_max_err\n",
         );
@@ -171,7 +173,7 @@ fn main() -> ExitCode {
             for per_vertex in [true, false] {
                 let (target, times) =
                     task6::render_diffuse(&device, &opts, segments, per_vertex, measure, WARM_UP + TIMED)?;
-                let (mean, max) = task6::compare_diffuse(&target.read_f32()?, &truth);
+                let (mean, max) = normal_truth::compare_diffuse(&target.read_f32()?, &truth);
                 let _ = write!(row, ",{:.3},{mean:.5},{max:.5}", timed(&times));
                 let errors = if per_vertex { &mut vertex_err } else { &mut pixel_err };
                 errors.push((f64::from(triangles), mean));

@@ -28,7 +28,7 @@
 //! ((x, y, z) + 1) / 2 (see `parvo::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
 //! NaN where n ∥ ±(1,1,1)/√3 and rotates the relief by an arbitrary angle elsewhere;
 //! `--frame slide` shows it (the shader then calls the slide's `calcNormalFromNormalMap`,
-//! compiled as written). `docs/normal_mapping.md` has the measurements.
+//! compiled as written). `docs/normal_mapping.md` has the measurements (`parvo::normal_truth`).
 //!
 //! **Try this.**
 //! * `--frame slide`: the mountains are lit from the wrong side, differently in each place;
@@ -40,32 +40,24 @@
 //!   near the limb break into noise (one pixel now covers about three colour texels at the
 //!   centre, and the bilinear filter reads only four of them).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::Instant;
 
 use clap::Parser;
 use glam::{DMat3, DVec3, Mat4, Vec3};
 use parvo::camera::Camera;
 use parvo::lesson::{self, CommonArgs};
 use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
+use parvo::normal_truth::SphereView;
 use parvo::sphere::{self, SphereMesh, VertexLayout};
+use parvo::sphere_pass::SpherePass;
 use parvo::tangent_frames::TangentFrame;
-use parvo::{
-    shaders, vk, Binding, Buffer, DescriptorSet, Device, Error, FilterMode, GraphicsDesc, GraphicsPipeline, Image,
-    ImageDesc, MipChain, OffscreenTarget, Result, Sampler, SamplerDesc,
-};
+use parvo::texture::upload_with_mips;
+use parvo::{shaders, vk, Device, FilterMode, Image, OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// The Earth textures, next to their provenance (`assets/earth/PROVENANCE.md`).
 pub const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth");
-
-fn parse_frame(s: &str) -> std::result::Result<TangentFrame, String> {
-    TangentFrame::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = TangentFrame::ALL.iter().map(|f| f.name()).collect();
-        format!("unknown tangent frame {s:?}; one of: {}", names.join(", "))
-    })
-}
 
 /// Command-line options (every one has a default: `make run` passes none).
 #[derive(Parser, Clone, Debug)]
@@ -103,7 +95,7 @@ pub struct Options {
     #[arg(long, default_value_t = normal_map::DEFAULT_EXAGGERATION)]
     pub exaggeration: f64,
     /// Tangent frame: analytic, mikktspace, derivatives, stable_onb or slide.
-    #[arg(long, default_value = "analytic", value_parser = parse_frame)]
+    #[arg(long, default_value = "analytic")]
     pub frame: TangentFrame,
     /// Segments of the coarse sphere of stage a.
     #[arg(long, default_value_t = 12)]
@@ -143,6 +135,12 @@ impl Options {
             near: 0.1,
             far: (self.distance + 2.0) as f32,
         }
+    }
+
+    /// The view the CPU truth (`parvo::normal_truth`) is computed for: the GPU's camera,
+    /// model rotation and image size.
+    pub fn view(&self) -> SphereView {
+        SphereView { camera: self.camera(), model: self.model(), width: self.width, height: self.height }
     }
 
     /// World-space direction towards the sun: the sub-solar point, turned with the Earth.
@@ -214,50 +212,6 @@ pub struct EarthTextures {
     level0: Sampler,
 }
 
-impl EarthTextures {
-    /// The sampler for `output`: the normals measurement compares with a CPU truth that
-    /// samples level 0 bilinearly, so it must read exactly that; the pictures use trilinear.
-    fn sampler_for(&self, output: Output, mipmaps: bool) -> &Sampler {
-        if output == Output::Normals || !mipmaps {
-            &self.level0
-        } else {
-            &self.trilinear
-        }
-    }
-}
-
-/// Uploads `img` as `format` with its full mip chain, built on the CPU by the exact area
-/// filter (`parvo::mip_chain`) in `mode`: linear light for sRGB colour, average then
-/// renormalise for a normal map, plain averages for masks. Level 0 is uploaded exactly as
-/// given (so the GPU's level 0 is the image the CPU references sample). Returns the image and
-/// the milliseconds the chain took.
-fn upload_mipmapped(
-    device: &Arc<Device>,
-    name: &str,
-    img: &image::RgbaImage,
-    format: vk::Format,
-    mode: FilterMode,
-) -> Result<(Image, f64)> {
-    let start = Instant::now();
-    let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
-    let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();
-    let ms = start.elapsed().as_secs_f64() * 1e3;
-    let mut levels: Vec<&[u8]> = vec![img.as_raw()];
-    levels.extend(smaller.iter().map(Vec::as_slice));
-    let desc = ImageDesc {
-        mip_levels: levels.len() as u32,
-        // TRANSFER_SRC too, so the tests can read each level back and compare it with the chain.
-        ..ImageDesc::new_2d(
-            name,
-            img.width(),
-            img.height(),
-            format,
-            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
-        )
-    };
-    Ok((parvo::texture::upload(device, desc, &levels)?, ms))
-}
-
 /// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
 /// the colour texture and the water mask, each with its mip chain.
 pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextures> {
@@ -267,26 +221,31 @@ pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextur
     let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
     let normal_map = NormalMap::from_height_map(&heights, &relief)?;
     let normal_map_rgba = normal_map.to_rgba8();
+    // Each texture gets its full mip chain, built on the CPU by the exact area filter in the
+    // mode that suits its contents; level 0 goes up exactly as given. TRANSFER_SRC as well as
+    // SAMPLED, so the tests can read each level back and compare it with the CPU's chain.
+    let readable = vk::ImageUsageFlags::TRANSFER_SRC;
     // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read. Its
     // mips average the vectors and renormalise them (a plain average would shorten them).
-    let (normal_map_image, ms_n) = upload_mipmapped(
+    let (normal_map_image, ms_n) = upload_with_mips(
         device,
         "earth normal map",
         &normal_map_rgba,
         vk::Format::R8G8B8A8_UNORM,
         FilterMode::NormalMap,
+        readable,
     )?;
     let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg"))?;
     // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting,
     // and the mips are averaged in linear light too (sRGB codes averaged directly darken
     // every coastline).
     let (colour, ms_c) =
-        upload_mipmapped(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb)?;
+        upload_with_mips(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb, readable)?;
     let water = parvo::texture::load_rgba8(&assets.join("earth-water.png"))?;
     // A mask is linear data: its mips are plain averages, so a coastal texel of a small mip
     // is partly water, and the highlight fades out instead of flickering.
     let (water, ms_w) =
-        upload_mipmapped(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM, FilterMode::Unorm)?;
+        upload_with_mips(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM, FilterMode::Unorm, readable)?;
     // u repeats (the date line: texel 0 and texel W−1 are neighbours; the mesh duplicates the
     // seam column, so u never jumps inside a triangle and the LOD stays continuous); v clamps
     // (nothing lies beyond the poles in the image).
@@ -310,84 +269,6 @@ pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextur
         trilinear,
         level0,
     })
-}
-
-/// One draw of a sphere mesh with one pipeline: buffers, uniform block, descriptors.
-struct SpherePass {
-    pipeline: GraphicsPipeline,
-    set: DescriptorSet,
-    _globals: Buffer,
-    vertices: Buffer,
-    indices: Buffer,
-    index_count: u32,
-    device: Arc<Device>,
-}
-
-impl SpherePass {
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        device: &Arc<Device>,
-        name: &str,
-        mesh: &SphereMesh,
-        (vert, frag): (&[u32], &[u32]),
-        textures: &[vk::ImageView],
-        sampler: Option<&Sampler>,
-        globals: &Globals,
-        color_format: vk::Format,
-    ) -> Result<Self> {
-        let ubo =
-            Buffer::with_data(device, &format!("{name} globals"), vk::BufferUsageFlags::UNIFORM_BUFFER, &[*globals])?;
-        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let mut bindings = vec![Binding::Uniform { buffer: ubo.raw, stages }];
-        for &view in textures {
-            let sampler = sampler.ok_or_else(|| Error::invalid("sphere pass", "textures need a sampler"))?;
-            bindings.push(Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT });
-        }
-        let set = DescriptorSet::new(device, name, &bindings)?;
-        let vertex_bindings = mesh.layout.bindings();
-        let vertex_attributes = mesh.layout.attributes();
-        let set_layouts = [set.layout];
-        let pipeline = GraphicsPipeline::new(
-            device,
-            &GraphicsDesc {
-                vertex_bindings: &vertex_bindings,
-                vertex_attributes: &vertex_attributes,
-                set_layouts: &set_layouts,
-                // The sphere is convex: culling the far half is all the hidden-surface
-                // removal it needs, no depth buffer.
-                cull_mode: vk::CullModeFlags::BACK,
-                ..GraphicsDesc::new(name, vert, frag, color_format)
-            },
-        )?;
-        let vertices = Buffer::with_data(
-            device,
-            &format!("{name} vertices"),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-            &mesh.vertices,
-        )?;
-        let indices =
-            Buffer::with_data(device, &format!("{name} indices"), vk::BufferUsageFlags::INDEX_BUFFER, &mesh.indices)?;
-        Ok(SpherePass {
-            pipeline,
-            set,
-            _globals: ubo,
-            vertices,
-            indices,
-            index_count: mesh.indices.len() as u32,
-            device: device.clone(),
-        })
-    }
-
-    /// Renders into `target` and returns the GPU milliseconds. The background is black space;
-    /// its alpha is 0 only in float targets, where alpha 1 marks the pixels the sphere covers.
-    fn render(&self, target: &OffscreenTarget, what: &str) -> Result<f64> {
-        let alpha = if target.color.desc.format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 };
-        target.render(what, [0.0, 0.0, 0.0, alpha], |cmd| {
-            self.pipeline.bind(cmd, Some(self.set.set));
-            parvo::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
-            Ok(())
-        })
-    }
 }
 
 /// What an Earth render writes.
@@ -489,21 +370,18 @@ pub fn render_earth_sphere(
 ) -> Result<(OffscreenTarget, Vec<f64>)> {
     let (vert, frag, layout) = shaders_for(frame, output);
     let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
+    let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, textures.normal_map_image.view);
     let (format, globals, views) = match output {
-        Output::Relief => {
-            (vk::Format::R8G8B8A8_SRGB, Globals::new(opts, 0.8, 0.02), vec![textures.normal_map_image.view])
+        Output::Relief => (srgb, Globals::new(opts, 0.8, 0.02), vec![normals]),
+        Output::Earth => {
+            (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, textures.colour.view, textures.water.view])
         }
-        Output::Earth => (
-            vk::Format::R8G8B8A8_SRGB,
-            Globals::new(opts, 1.0, 0.02),
-            vec![textures.normal_map_image.view, textures.colour.view, textures.water.view],
-        ),
-        Output::Normals => {
-            (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![textures.normal_map_image.view])
-        }
+        Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
     };
     let name = format!("earth {output:?} {}", frame.name());
-    let sampler = textures.sampler_for(output, opts.mipmaps);
+    // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
+    // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
+    let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
     let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &views, Some(sampler), &globals, format)?;
     let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
     let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
@@ -533,143 +411,6 @@ pub fn render_normals(
     Ok((target.read_f32()?, times))
 }
 
-/// The truth, on the CPU in f64: for every pixel, the ray through its centre hits the exact
-/// sphere; at that point the normal map's level 0 is sampled bilinearly (as the GPU's
-/// normals pass does: it reads level 0 only) at the exact uv and applied in the exact
-/// east/north frame, and turned to world space. `None` where the ray misses.
-pub fn reference_normals(opts: &Options, normal_map_rgba: &image::RgbaImage) -> Vec<Option<DVec3>> {
-    let model = opts.model();
-    per_pixel_hits(opts, |local| {
-        let (u, v) = sphere::dir_to_uv(local);
-        let n_tex = normal_map::sample_bilinear(normal_map_rgba, u, v);
-        let (east, north) = sphere::east_north(local);
-        model * (east * n_tex.x + north * n_tex.y + local * n_tex.z).normalize()
-    })
-}
-
-/// The truth *as the mesh samples it*: the ray meets the flat triangles (not the sphere);
-/// at that point's interpolated uv the normal map is sampled and applied in the exact
-/// east/north frame of the sphere point with that uv. A perfect tangent frame on this mesh
-/// would give exactly this, so the GPU's difference from it is the frame's own error, and
-/// its difference from [`reference_normals`] is the error of sampling the map on flat
-/// triangles (common to every frame, and falling with the square of the segment count).
-pub fn reference_normals_on_mesh(opts: &Options, normal_map_rgba: &image::RgbaImage) -> Result<Vec<Option<DVec3>>> {
-    let mesh = SphereMesh::new(opts.earth_segments()?, VertexLayout::POSITION_NORMAL_UV)?;
-    let model = opts.model();
-    let camera = opts.camera();
-    let to_local = model.transpose();
-    let (w, h) = (opts.width, opts.height);
-    let mut out = Vec::with_capacity(w as usize * h as usize);
-    for y in 0..h {
-        for x in 0..w {
-            let (origin, dir) = camera.pixel_ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-            out.push(mesh.ray_hit(to_local * origin, to_local * dir).map(|(_, uv)| {
-                let n_tex = normal_map::sample_bilinear(normal_map_rgba, uv.x, uv.y);
-                let (lat, lon) = normal_map::uv_to_lat_lon(uv.x, uv.y);
-                let up = sphere::lat_lon_to_dir(lat, lon);
-                let (east, north) = sphere::east_north(up);
-                model * (east * n_tex.x + north * n_tex.y + up * n_tex.z).normalize()
-            }));
-        }
-    }
-    Ok(out)
-}
-
-/// Angular error between two reference normal images (where both exist).
-pub fn compare_references(a: &[Option<DVec3>], b: &[Option<DVec3>]) -> AngleStats {
-    let as_gpu: Vec<f32> = a
-        .iter()
-        .flat_map(|n| match n {
-            Some(n) => [n.x as f32, n.y as f32, n.z as f32, 1.0],
-            None => [0.0; 4],
-        })
-        .collect();
-    compare_normals(&as_gpu, b)
-}
-
-/// The analytic per-pixel diffuse term max(0, n·l) with the exact sphere normal.
-pub fn reference_diffuse(opts: &Options) -> Vec<Option<f64>> {
-    let (model, light) = (opts.model(), opts.light());
-    per_pixel_hits(opts, |local| (model * local).dot(light).max(0.0))
-}
-
-/// Calls `f(hit)` with the local-space point where each pixel's ray hits the unit sphere.
-fn per_pixel_hits<T>(opts: &Options, f: impl Fn(DVec3) -> T) -> Vec<Option<T>> {
-    let camera = opts.camera();
-    // World = model · local; the model is a rotation, so local = modelᵀ · world.
-    let to_local = opts.model().transpose();
-    let (w, h) = (opts.width, opts.height);
-    let mut out = Vec::with_capacity(w as usize * h as usize);
-    for y in 0..h {
-        for x in 0..w {
-            let (origin, dir) = camera.pixel_ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-            out.push(sphere::ray_unit_sphere(to_local * origin, to_local * dir).map(&f));
-        }
-    }
-    out
-}
-
-/// Angular error of a normal image against the reference, over the pixels both cover.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct AngleStats {
-    /// Mean angle in degrees (finite pixels only).
-    pub mean_deg: f64,
-    /// 95th percentile in degrees.
-    pub p95_deg: f64,
-    /// Maximum in degrees.
-    pub max_deg: f64,
-    /// Covered pixels whose normal is NaN or infinite.
-    pub nan_pixels: usize,
-    /// Pixels compared.
-    pub pixels: usize,
-}
-
-/// Compares RGBA32F normals (alpha 1 = covered) with `reference`.
-pub fn compare_normals(gpu: &[f32], reference: &[Option<DVec3>]) -> AngleStats {
-    let mut angles = Vec::new();
-    let mut nan_pixels = 0;
-    for (px, want) in gpu.chunks_exact(4).zip(reference) {
-        let (Some(want), true) = (want, px[3] == 1.0) else { continue };
-        let got = DVec3::new(f64::from(px[0]), f64::from(px[1]), f64::from(px[2]));
-        if !got.is_finite() {
-            nan_pixels += 1;
-            continue;
-        }
-        angles.push(got.cross(*want).length().atan2(got.dot(*want)).to_degrees());
-    }
-    angles.sort_by(f64::total_cmp);
-    let n = angles.len();
-    if n == 0 {
-        return AngleStats { nan_pixels, ..Default::default() };
-    }
-    AngleStats {
-        mean_deg: angles.iter().sum::<f64>() / n as f64,
-        p95_deg: angles[((n - 1) as f64 * 0.95).round() as usize],
-        max_deg: angles[n - 1],
-        nan_pixels,
-        pixels: n + nan_pixels,
-    }
-}
-
-/// Mean and maximum absolute difference of a float diffuse image (red channel, alpha 1 =
-/// covered) from the analytic per-pixel diffuse, over the pixels both cover.
-pub fn compare_diffuse(gpu: &[f32], reference: &[Option<f64>]) -> (f64, f64) {
-    let (mut sum, mut max, mut n) = (0.0, 0.0f64, 0usize);
-    for (px, want) in gpu.chunks_exact(4).zip(reference) {
-        if let (Some(want), true) = (want, px[3] == 1.0) {
-            let err = (f64::from(px[0]) - want).abs();
-            sum += err;
-            max = max.max(err);
-            n += 1;
-        }
-    }
-    (sum / n.max(1) as f64, max)
-}
-
-fn out_path(opts: &Options, name: &str) -> PathBuf {
-    opts.common.out.join(name)
-}
-
 fn main() -> ExitCode {
     lesson::main(|| {
         let opts = Options::parse();
@@ -682,7 +423,7 @@ fn main() -> ExitCode {
             sphere::silhouette_error_px(segments, opts.distance, opts.fov.to_radians(), f64::from(opts.height))
         );
 
-        lesson::save_png(&out_path(&opts, "task6_earth_a_lighting.png"), &render_stage_a(&device, &opts)?)?;
+        lesson::save_png(&opts.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, &opts)?)?;
 
         let textures = load_textures(&device, &opts)?;
         println!(
@@ -697,12 +438,12 @@ fn main() -> ExitCode {
             textures.mip_ms,
             if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
         );
-        lesson::save_png(&out_path(&opts, "task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
+        lesson::save_png(&opts.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
         println!("tangent frame: {}", opts.frame.name());
         let b = render_stage(&device, &opts, &textures, Output::Relief)?;
-        lesson::save_png(&out_path(&opts, "task6_earth_b_normal_map.png"), &b)?;
+        lesson::save_png(&opts.common.out.join("task6_earth_b_normal_map.png"), &b)?;
         let c = render_stage(&device, &opts, &textures, Output::Earth)?;
-        lesson::save_png(&out_path(&opts, "task6_earth_c_earth.png"), &c)?;
+        lesson::save_png(&opts.common.out.join("task6_earth_c_earth.png"), &c)?;
         drop(textures);
         lesson::finish(&device)
     })

@@ -10,6 +10,7 @@ mod task6;
 use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
 use glam::DVec3;
 use parvo::normal_map::uv_to_lat_lon;
+use parvo::normal_truth;
 use parvo::sphere::{self, SphereMesh, VertexLayout};
 use parvo::tangent_frames::TangentFrame;
 use parvo::vk;
@@ -178,9 +179,9 @@ fn tangent_frames_against_the_truth() {
     opts.view_lon = 45.0;
     let segments = opts.earth_segments().unwrap();
     let textures = task6::load_textures(&device, &opts).unwrap();
-    let truth = task6::reference_normals(&opts, &textures.normal_map_rgba);
-    let on_mesh = task6::reference_normals_on_mesh(&opts, &textures.normal_map_rgba).unwrap();
-    let mesh_share = task6::compare_references(&on_mesh, &truth);
+    let truth = normal_truth::reference_normals(&opts.view(), &textures.normal_map_rgba);
+    let on_mesh = normal_truth::reference_normals_on_mesh(&opts.view(), segments, &textures.normal_map_rgba).unwrap();
+    let mesh_share = normal_truth::compare_references(&on_mesh, &truth);
 
     // The bound for a frame that follows the UVs, against the truth as the mesh samples it:
     // (1) the frame is built around the interpolated normal, which differs from the exact
@@ -198,8 +199,8 @@ fn tangent_frames_against_the_truth() {
     let mut stats = std::collections::HashMap::new();
     for frame in TangentFrame::ALL {
         let (normals, _) = task6::render_normals(&device, &opts, &textures, frame, 1).unwrap();
-        let vs_truth = task6::compare_normals(&normals, &truth);
-        let vs_mesh = task6::compare_normals(&normals, &on_mesh);
+        let vs_truth = normal_truth::compare_normals(&normals, &truth);
+        let vs_mesh = normal_truth::compare_normals(&normals, &on_mesh);
         eprintln!("{:<12} vs truth {vs_truth:?}\n{:<12} vs mesh  {vs_mesh:?}", frame.name(), "");
         assert!(vs_truth.pixels > 20_000, "{}: only {} pixels compared", frame.name(), vs_truth.pixels);
         if frame != TangentFrame::Slide {
@@ -238,11 +239,11 @@ fn tangent_frames_against_the_truth() {
 fn per_pixel_lighting_beats_per_vertex_lighting() {
     let device = lavapipe();
     let opts = small(160, 160);
-    let truth = task6::reference_diffuse(&opts);
+    let truth = normal_truth::reference_diffuse(&opts.view(), opts.light());
     let measure = (1.0, 0.0, vk::Format::R32G32B32A32_SFLOAT);
     let err = |segments: u32, per_vertex: bool| {
         let (target, _) = task6::render_diffuse(&device, &opts, segments, per_vertex, measure, 1).unwrap();
-        task6::compare_diffuse(&target.read_f32().unwrap(), &truth).0
+        normal_truth::compare_diffuse(&target.read_f32().unwrap(), &truth).0
     };
     let (v12, p12, v48) = (err(12, true), err(12, false), err(48, true));
     eprintln!("mean |error|: per vertex 12 seg {v12:.5}, per pixel 12 seg {p12:.5}, per vertex 48 seg {v48:.5}");

@@ -1,0 +1,108 @@
+//! One draw of a sphere mesh with one pipeline, for lessons whose topic is the shaders.
+//!
+//! A normal-mapping lesson swaps vertex and fragment shaders, textures and output formats
+//! between its stages; the plumbing under each stage is the same: vertex and index buffers,
+//! one uniform block, a descriptor set of the uniform and the textures, a pipeline for the
+//! mesh's [`VertexLayout`], and a draw into an [`OffscreenTarget`]. [`SpherePass`] is that
+//! plumbing, so the lesson keeps only its choices.
+//!
+//! [`VertexLayout`]: crate::sphere::VertexLayout
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::buffer::Buffer;
+use crate::descriptors::{Binding, DescriptorSet};
+use crate::device::Device;
+use crate::error::{Error, Result};
+use crate::offscreen::OffscreenTarget;
+use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::sampler::Sampler;
+use crate::sphere::SphereMesh;
+
+/// A sphere mesh on the GPU with its pipeline and descriptors: binding 0 is the uniform
+/// block (vertex and fragment stages), bindings 1.. the textures (fragment stage), all read
+/// through one sampler.
+pub struct SpherePass {
+    // Drop order: the pipeline before the set whose layout it uses, the buffers last; the
+    // device outlives them all through the Arc.
+    pipeline: GraphicsPipeline,
+    set: DescriptorSet,
+    _uniforms: Buffer,
+    vertices: Buffer,
+    indices: Buffer,
+    index_count: u32,
+    device: Arc<Device>,
+}
+
+impl SpherePass {
+    /// Uploads `mesh` and the uniform block `uniforms` (a `#[repr(C)]` struct laid out as the
+    /// shaders' std140 block), binds `textures` with `sampler` (which must be given if any
+    /// texture is) and builds the pipeline of `vert` and `frag` drawing into `color_format`.
+    /// The back faces are culled: the sphere is convex, so that is all the hidden-surface
+    /// removal it needs, no depth buffer.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new<T: bytemuck::Pod>(
+        device: &Arc<Device>,
+        name: &str,
+        mesh: &SphereMesh,
+        (vert, frag): (&[u32], &[u32]),
+        textures: &[vk::ImageView],
+        sampler: Option<&Sampler>,
+        uniforms: &T,
+        color_format: vk::Format,
+    ) -> Result<Self> {
+        let ubo =
+            Buffer::with_data(device, &format!("{name} globals"), vk::BufferUsageFlags::UNIFORM_BUFFER, &[*uniforms])?;
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let mut bindings = vec![Binding::Uniform { buffer: ubo.raw, stages }];
+        for &view in textures {
+            let sampler = sampler.ok_or_else(|| Error::invalid("sphere pass", "textures need a sampler"))?;
+            bindings.push(Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT });
+        }
+        let set = DescriptorSet::new(device, name, &bindings)?;
+        let vertex_bindings = mesh.layout.bindings();
+        let vertex_attributes = mesh.layout.attributes();
+        let set_layouts = [set.layout];
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &vertex_bindings,
+                vertex_attributes: &vertex_attributes,
+                set_layouts: &set_layouts,
+                cull_mode: vk::CullModeFlags::BACK,
+                ..GraphicsDesc::new(name, vert, frag, color_format)
+            },
+        )?;
+        let vertices = Buffer::with_data(
+            device,
+            &format!("{name} vertices"),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &mesh.vertices,
+        )?;
+        let indices =
+            Buffer::with_data(device, &format!("{name} indices"), vk::BufferUsageFlags::INDEX_BUFFER, &mesh.indices)?;
+        Ok(SpherePass {
+            pipeline,
+            set,
+            _uniforms: ubo,
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            device: device.clone(),
+        })
+    }
+
+    /// Renders into `target` and returns the GPU milliseconds. The background is black space;
+    /// its alpha is 0 only in float (`R32G32B32A32_SFLOAT`) targets, where alpha 1 then marks
+    /// the pixels the sphere covers, for measurements against a CPU truth.
+    pub fn render(&self, target: &OffscreenTarget, what: &str) -> Result<f64> {
+        let alpha = if target.color.desc.format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 };
+        target.render(what, [0.0, 0.0, 0.0, alpha], |cmd| {
+            self.pipeline.bind(cmd, Some(self.set.set));
+            crate::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
+            Ok(())
+        })
+    }
+}
