@@ -187,7 +187,8 @@ mod tests {
             near: 0.1,
             far: 10.0,
         };
-        SphereView { camera, model: DMat3::from_rotation_y(0.3), width: 24, height: 24 }
+        // An odd size, so the middle pixel's ray is the camera axis.
+        SphereView { camera, model: DMat3::from_rotation_y(0.3), width: 25, height: 25 }
     }
 
     #[test]
@@ -197,8 +198,9 @@ mod tests {
         let v = view();
         let truth = reference_normals(&v, &flat);
         let diffuse = reference_diffuse(&v, DVec3::Z);
-        assert_eq!(truth.len(), 24 * 24);
-        let centre = truth[12 * 24 + 12].unwrap_or(DVec3::ZERO);
+        assert_eq!(truth.len(), 25 * 25);
+        // The middle pixel sees the point facing the camera: normal +z, to 8-bit precision.
+        let centre = truth[12 * 25 + 12].unwrap_or(DVec3::ZERO);
         assert!(centre.angle_between(DVec3::Z) < 0.01, "{centre}");
         assert!(truth[0].is_none() && diffuse[0].is_none(), "the corner ray misses the sphere");
         let stats = compare_references(&truth, &truth);
