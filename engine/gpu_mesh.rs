@@ -15,8 +15,9 @@ use ash::vk;
 use crate::buffer::Buffer;
 use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::image::{Image, ImageDesc};
+use crate::image::Image;
 use crate::mesh_obj::{Interleaved, MeshObjFile, MeshPart};
+use crate::mip_chain::FilterMode;
 use crate::texture;
 
 /// The vertex and index buffers of one mesh, and its draw calls.
@@ -108,61 +109,16 @@ pub fn load_srgb_texture_with_mips(device: &Arc<Device>, path: &Path) -> Result<
     upload_srgb_with_mips(device, &path.display().to_string(), &img)
 }
 
-/// Uploads an sRGB picture with a mip chain averaged in linear light (2×2 boxes; an odd
-/// last row or column is folded into its neighbour).
+/// Uploads an sRGB picture with its full mip chain, averaged in linear light by the exact
+/// area filter of [`crate::mip_chain`].
 pub fn upload_srgb_with_mips(device: &Arc<Device>, name: &str, img: &image::RgbaImage) -> Result<Image> {
-    let to_linear = |c: u8| {
-        let c = f32::from(c) / 255.0;
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
-    let to_srgb = |l: f32| {
-        let s = if l <= 0.003_130_8 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 };
-        (s.clamp(0.0, 1.0) * 255.0).round() as u8
-    };
-    let (mut w, mut h) = img.dimensions();
-    let mut linear: Vec<[f32; 4]> =
-        img.pixels().map(|p| [to_linear(p[0]), to_linear(p[1]), to_linear(p[2]), f32::from(p[3]) / 255.0]).collect();
-    let mut levels: Vec<Vec<u8>> = vec![img.as_raw().clone()];
-    while w > 1 || h > 1 {
-        let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-        let mut next = vec![[0.0f32; 4]; (nw * nh) as usize];
-        for y in 0..h {
-            for x in 0..w {
-                let (tx, ty) = ((x / 2).min(nw - 1), (y / 2).min(nh - 1));
-                let src = linear[(y * w + x) as usize];
-                let dst = &mut next[(ty * nw + tx) as usize];
-                for c in 0..4 {
-                    dst[c] += src[c];
-                }
-            }
-        }
-        // Each target texel received between 1 and 9 source texels; divide by the count.
-        for ty in 0..nh {
-            for tx in 0..nw {
-                let cx = if tx == nw - 1 { w - 2 * tx } else { 2 }.min(w);
-                let cy = if ty == nh - 1 { h - 2 * ty } else { 2 }.min(h);
-                let n = (cx * cy) as f32;
-                let d = &mut next[(ty * nw + tx) as usize];
-                for c in d.iter_mut() {
-                    *c /= n;
-                }
-            }
-        }
-        levels.push(
-            next.iter()
-                .flat_map(|p| [to_srgb(p[0]), to_srgb(p[1]), to_srgb(p[2]), (p[3] * 255.0).round() as u8])
-                .collect(),
-        );
-        linear = next;
-        (w, h) = (nw, nh);
-    }
-    let mut desc =
-        ImageDesc::new_2d(name, img.width(), img.height(), vk::Format::R8G8B8A8_SRGB, vk::ImageUsageFlags::SAMPLED);
-    desc.mip_levels = levels.len() as u32;
-    let refs: Vec<&[u8]> = levels.iter().map(Vec::as_slice).collect();
-    texture::upload(device, desc, &refs)
+    let (image, _ms) = texture::upload_with_mips(
+        device,
+        name,
+        img,
+        vk::Format::R8G8B8A8_SRGB,
+        FilterMode::Srgb,
+        vk::ImageUsageFlags::empty(),
+    )?;
+    Ok(image)
 }
