@@ -7,7 +7,8 @@
 //! four times "like wallpaper". With a well-made (seamless) tile the joins are invisible; a
 //! tile whose left and right edges differ (here: a photo with uneven lighting) shows a seam
 //! at every join. The other modes mirror every second repetition (`MIRRORED_REPEAT`), repeat
-//! the edge texel (`CLAMP_TO_EDGE`), or return a fixed colour (`CLAMP_TO_BORDER`).
+//! the edge texel (`CLAMP_TO_EDGE`), return a fixed colour (`CLAMP_TO_BORDER`), or mirror
+//! once and then clamp (`MIRROR_CLAMP_TO_EDGE`: the texture and its mirror image, then edges).
 //!
 //! Tiling invites very large coordinates (a terrain tiled a million times), and float32 has
 //! only 24 significant bits: at u ≈ 2^16 the spacing between floats is 2^-7, so a 16-texel
@@ -18,7 +19,8 @@
 //! ## Output
 //! - `out/03_tiling_wallpaper.png`: a seamless tile and a seamed tile, each repeated 4×4.
 //! - `out/03_tiling_address_modes.png`: UVs from −1 to 2 with REPEAT, MIRRORED_REPEAT,
-//!   CLAMP_TO_EDGE and CLAMP_TO_BORDER (black border).
+//!   CLAMP_TO_EDGE, CLAMP_TO_BORDER (black border) and, where the device supports it,
+//!   MIRROR_CLAMP_TO_EDGE.
 //! - `out/03_tiling_precision.png`: columns k = 0, 10, 14, 16 of the offset 2^k + 0.37.
 //!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
 //!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
@@ -115,22 +117,33 @@ pub fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image:
     Ok(grid(&[&seamless, &seamed], 2))
 }
 
-/// The four address modes on UVs from −1 to 2 (the texture itself sits in the middle ninth).
-pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
-    let tex = marker_texture();
-    let mut panels = Vec::new();
-    for mode in [
+/// The address modes, in the order of the picture. MIRROR_CLAMP_TO_EDGE needs the
+/// `samplerMirrorClampToEdge` feature (core in Vulkan 1.2, optional); where a device lacks
+/// it, the picture has four panels.
+pub fn address_mode_list(device: &Device) -> Vec<vk::SamplerAddressMode> {
+    let mut modes = vec![
         vk::SamplerAddressMode::REPEAT,
         vk::SamplerAddressMode::MIRRORED_REPEAT,
         vk::SamplerAddressMode::CLAMP_TO_EDGE,
         vk::SamplerAddressMode::CLAMP_TO_BORDER,
-    ] {
+    ];
+    if device.mirror_clamp_supported {
+        modes.push(vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE);
+    }
+    modes
+}
+
+/// The address modes on UVs from −1 to 2 (the texture itself sits in the middle ninth).
+pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
+    let tex = marker_texture();
+    let mut panels = Vec::new();
+    for mode in address_mode_list(device) {
         // Black border: the texture's own white corner square stays visible against it.
         let sampler =
             SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST.with_address(mode) };
         panels.push(draw_full(device, &tex, sampler, [-1.0, -1.0], [2.0, 2.0], size)?);
     }
-    Ok(grid(&panels.iter().collect::<Vec<_>>(), 4))
+    Ok(grid(&panels.iter().collect::<Vec<_>>(), panels.len()))
 }
 
 /// Target size of the precision scene. Not a power of two on purpose: with 256 pixels the

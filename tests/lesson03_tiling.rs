@@ -74,6 +74,8 @@ fn address_modes_follow_the_spec() {
     let mirror = draw(vk::SamplerAddressMode::MIRRORED_REPEAT);
     let clamp = draw(vk::SamplerAddressMode::CLAMP_TO_EDGE);
     let border = draw(vk::SamplerAddressMode::CLAMP_TO_BORDER);
+    assert!(device.mirror_clamp_supported, "lavapipe offers samplerMirrorClampToEdge");
+    let mirror_clamp = draw(vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE);
     for (px, py) in [(5u32, 40u32), (20, 70), (90, 3)] {
         // Pixel p shows u = p/32 − 1 (+ half a texel): texel coordinate p − 32, wrapped.
         let (u, v) = (px as i32 - 32, py as i32 - 32);
@@ -87,9 +89,16 @@ fn address_modes_follow_the_spec() {
             }
         };
         let clamp_of = |t: i32| t.clamp(0, 31) as u32;
+        // The spec: clamp(mirror(t), 0, size − 1), with mirror(t) = t ≥ 0 ? t : −(1 + t).
+        let mirror_clamp_of = |t: i32| (if t >= 0 { t } else { -(1 + t) }).clamp(0, 31) as u32;
         assert_eq!(*repeat.get_pixel(px, py), texel(wrap(u), wrap(v)), "repeat at {px},{py}");
         assert_eq!(*mirror.get_pixel(px, py), texel(mirror_of(u), mirror_of(v)), "mirror at {px},{py}");
         assert_eq!(*clamp.get_pixel(px, py), texel(clamp_of(u), clamp_of(v)), "clamp at {px},{py}");
+        assert_eq!(
+            *mirror_clamp.get_pixel(px, py),
+            texel(mirror_clamp_of(u), mirror_clamp_of(v)),
+            "mirror clamp at {px},{py}"
+        );
         let inside = (0..32).contains(&u) && (0..32).contains(&v);
         let expected = if inside { texel(u as u32, v as u32) } else { image::Rgba([0, 0, 0, 255]) };
         assert_eq!(*border.get_pixel(px, py), expected, "border at {px},{py}");
