@@ -361,11 +361,7 @@ fn mipgen(
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
     let dir = args.common.out.join("report");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        action: "cannot create folder",
-        path: dir.clone(),
-        source,
-    })?;
+    parvo::lesson::create_parent(&dir.join("filtering.csv"))?;
     filtering(&device, &args, &dir)?;
     let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
     let (mut md, mut series) = (String::new(), Vec::new());

@@ -65,15 +65,25 @@ fn write(path: &Path, text: &str) -> Result<()> {
     Ok(())
 }
 
+/// Speed against error for normal mapping.
+#[derive(clap::Parser, Debug)]
+#[command(about = "Report: tangent frames against the analytic truth, per-vertex against per-pixel lighting")]
+struct Args {
+    #[command(flatten)]
+    common: parvo::lesson::CommonArgs,
+}
+
 fn main() -> ExitCode {
+    let args = <Args as clap::Parser>::parse();
     parvo::lesson::main(|| {
-        let device = Device::new(&DeviceConfig { validation: Some(Validation::Off), ..Default::default() })?;
-        let dir = Path::new("out/report");
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-            action: "cannot create",
-            path: dir.into(),
-            source,
+        let device = Device::new(&DeviceConfig {
+            device: args.common.device.clone(),
+            validation: Some(Validation::Off),
+            ..Default::default()
         })?;
+        let dir_buf = args.common.out.join("report");
+        let dir = dir_buf.as_path();
+        parvo::lesson::create_parent(&dir.join("tangent_frames.csv"))?;
 
         // ---- Tangent frames: speed and accuracy --------------------------------------------
         let opts = accuracy_view();

@@ -17,7 +17,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use clap::Parser;
-use parvo::lesson::{self, CommonArgs};
+use parvo::lesson::{self, create_parent, CommonArgs};
+use parvo::plane_scene::median;
 use parvo::plot::{write_png, PlotSpec, Series};
 use parvo::{Device, DeviceConfig, Error, Result, Validation};
 
@@ -42,26 +43,12 @@ struct Args {
     frames: u32,
 }
 
-/// Median of measured times.
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// Runs `pass` 3 times to warm up, then `frames` times, and returns the median GPU ms.
 fn time(frames: u32, mut pass: impl FnMut() -> Result<f64>) -> Result<f64> {
     for _ in 0..3 {
         pass()?;
     }
-    Ok(median((0..frames).map(|_| pass()).collect::<Result<Vec<_>>>()?))
+    Ok(median(&(0..frames).map(|_| pass()).collect::<Result<Vec<_>>>()?))
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -194,11 +181,7 @@ fn run(args: Args) -> Result<()> {
         quiet: false,
     })?;
     let dir = args.common.out.join("report");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        action: "cannot create folder",
-        path: dir.clone(),
-        source,
-    })?;
+    create_parent(&dir.join("texcoords.md"))?;
     let mut md = format!("# Texture coordinates and bicubic filtering on {}\n\n", device.name());
     bicubic(&device, &dir, args.frames, &mut md)?;
     uv_precision(&device, &dir, &mut md)?;
