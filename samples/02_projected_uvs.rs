@@ -132,6 +132,11 @@ pub struct ProjectionScene {
     level_set: DescriptorSet,
     _samplers: [Sampler; 2],
     _images: [Image; 2],
+    /// The mesh both paths draw, made once: an icosphere with no UVs of its own.
+    sphere: Icosphere,
+    /// Its positions and indices on the GPU, for the per-pixel path (which reads nothing else).
+    sphere_positions: Buffer,
+    sphere_indices: Buffer,
     device: Arc<Device>,
 }
 
@@ -253,6 +258,12 @@ impl ProjectionScene {
             })
             .collect::<Result<Vec<_>>>()?;
         let target = OffscreenTarget::new(device, "lesson 02 target", size, size, unorm, true)?;
+        let sphere = Icosphere::new(4)?;
+        let positions: Vec<f32> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
+        let sphere_positions =
+            Buffer::with_data(device, "icosphere positions", vk::BufferUsageFlags::VERTEX_BUFFER, &positions)?;
+        let sphere_indices =
+            Buffer::with_data(device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &sphere.indices)?;
         Ok(ProjectionScene {
             target,
             mesh_pipeline,
@@ -261,6 +272,9 @@ impl ProjectionScene {
             level_set,
             _samplers: [trilinear, nearest],
             _images: [grid_image, level_image],
+            sphere,
+            sphere_positions,
+            sphere_indices,
             device: device.clone(),
         })
     }
@@ -292,9 +306,9 @@ impl ProjectionScene {
     /// An icosphere whose UVs come from `projection` on the CPU; seam vertices duplicated
     /// unless `split` is false. Seen from the front and above (the north pole shows).
     pub fn draw_cpu(&self, projection: Projection, split: bool) -> Result<image::RgbaImage> {
-        let sphere = Icosphere::new(4)?;
-        let mut positions = sphere.positions.clone();
-        let mut indices = sphere.indices.clone();
+        // The UVs differ per projection, so this path builds its own vertex buffer.
+        let mut positions = self.sphere.positions.clone();
+        let mut indices = self.sphere.indices.clone();
         let mut uvs: Vec<Vec2> = project_all(&positions, projection);
         // A plane does not wrap around, so it has no seam to split.
         if split && !matches!(projection, Projection::Planar { .. }) {
@@ -317,12 +331,6 @@ impl ProjectionScene {
     /// `level_coded` the texture shows which mip level each pixel read, unlit. Returns the
     /// image and the GPU milliseconds of the pass.
     pub fn draw_per_pixel(&self, variant: PerPixel, level_coded: bool) -> Result<(image::RgbaImage, f64)> {
-        let sphere = Icosphere::new(4)?;
-        let positions: Vec<f32> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
-        let vb =
-            Buffer::with_data(&self.device, "icosphere positions", vk::BufferUsageFlags::VERTEX_BUFFER, &positions)?;
-        let ib =
-            Buffer::with_data(&self.device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &sphere.indices)?;
         let push = Self::push(&self.seam_camera(), !level_coded);
         let pipeline = &self.per_pixel[PerPixel::ALL.iter().position(|&v| v == variant).unwrap_or(0)];
         let set = if level_coded { &self.level_set } else { &self.grid_set };
@@ -330,7 +338,8 @@ impl ProjectionScene {
         let ms = self.target.render("per-pixel projection", [0.1, 0.1, 0.12, 0.0], |cmd| {
             pipeline.bind(cmd, Some(set.set));
             pipeline.push(cmd, &push);
-            draw_indexed(&self.device, cmd, &vb, &ib, sphere.indices.len() as u32);
+            let count = self.sphere.indices.len() as u32;
+            draw_indexed(&self.device, cmd, &self.sphere_positions, &self.sphere_indices, count);
             Ok(())
         })?;
         Ok((self.target.read_rgba8()?, ms))
