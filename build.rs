@@ -1,5 +1,5 @@
 //! Compiles every GLSL shader in `shaders-glsl/` to SPIR-V at build time and embeds the words
-//! in a generated Rust module (`OUT_DIR/shaders.rs`, included by `engine/shaders.rs`).
+//! in a generated Rust module (`OUT_DIR/shaders.rs`, included by `engine/vulkan/shaders.rs`).
 //!
 //! * The stage comes from the extension: `.vert`, `.frag`, `.comp`.
 //! * `#include "x.glsl"` is resolved next to the including file, then in `shaders-glsl/include/`.

@@ -41,9 +41,10 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::{Mat3, Vec2};
-use parvo::commands::draw_indexed;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::{shaders, texture, vk, Binding, Buffer, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline};
+use parvo::vulkan::commands::draw_indexed;
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 01: the slide's textured quad, a UV transform, and a 1:1 texel-to-pixel copy.

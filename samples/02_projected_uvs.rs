@@ -7,13 +7,13 @@
 //! and use that surface's coordinates: a plane (x, y), a cylinder (φ, z) or a sphere (φ, θ).
 //! (The slide's z is the cylinder's axis; parvo's axis is y, which points up.)
 //! This lesson does it twice:
-//! - **on the CPU** (`parvo::uv_projection`), once per vertex of an icosphere, a mesh with no
+//! - **on the CPU** (`parvo::geometry::uv_projection`), once per vertex of an icosphere, a mesh with no
 //!   UVs of its own. A cylinder or sphere wraps around, so some triangles straddle the
 //!   **seam** where u jumps from 1 back to 0; interpolating 0.98 → 0.02 squeezes the whole
 //!   texture into that triangle. The fix is to duplicate the straddling vertices with u + 1.
 //!   At the **poles** every u meets in one point: a triangle around the pole cannot be given
 //!   sensible UVs. The usual remedy is a pole vertex duplicated per triangle, with u the
-//!   mean of the triangle's other two vertices; the UV sphere of Task #6 (`parvo::sphere`)
+//!   mean of the triangle's other two vertices; the UV sphere of Task #6 (`parvo::geometry::sphere`)
 //!   is built that way, one pole vertex per segment.
 //! - **per pixel**, in the fragment shader, from the interpolated position. Now there is no
 //!   triangle to fix, but a new problem: the GPU picks the mip level from the change of (u, v)
@@ -39,12 +39,13 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::{Vec2, Vec3};
-use parvo::camera::Camera;
-use parvo::commands::draw_indexed;
-use parvo::icosphere::Icosphere;
+use parvo::geometry::camera::Camera;
+use parvo::geometry::icosphere::Icosphere;
+use parvo::geometry::uv_projection::{project_all, split_seam, Projection};
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::uv_projection::{project_all, split_seam, Projection};
-use parvo::{shaders, texture, vk, Binding, Buffer, DescriptorSet, Device, FilterMode, GraphicsDesc, GraphicsPipeline};
+use parvo::vulkan::commands::draw_indexed;
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, FilterMode, GraphicsDesc, GraphicsPipeline};
 use parvo::{Image, ImageDesc, OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 02: projected texture coordinates on the CPU and per pixel.
@@ -376,10 +377,10 @@ fn run(args: Args) -> Result<()> {
     save_png(&args.common.out.join("02_projected_uvs.png"), &projections_picture(&scene, !args.no_seam_split)?)?;
     save_png(&args.common.out.join("02_projected_uvs_seam.png"), &seam_picture(&scene)?)?;
     let (w, h) = (args.size, args.size);
-    let seam = parvo::lod_check::seam_mask(&scene.seam_camera(), w, h);
+    let seam = parvo::measure::lod_check::seam_mask(&scene.seam_camera(), w, h);
     for v in PerPixel::ALL {
         let (img, ms) = scene.draw_per_pixel(v, true)?;
-        let wrong = parvo::lod_check::wrong_lod_pixels(&img, &seam, level_of);
+        let wrong = parvo::measure::lod_check::wrong_lod_pixels(&img, &seam, level_of);
         println!("{v:?}: {wrong} seam pixels read a mip level more than one above their neighbours ({ms:.3} GPU ms)");
     }
     lesson::finish(&device)

@@ -38,10 +38,10 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::Mat3;
+use parvo::geometry::uv_projection::reduce_offset;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::reference_sampler::{RefImage, ReferenceSampler};
-use parvo::textured_quad::{quad, QuadRenderer, QuadVertex};
-use parvo::uv_projection::reduce_offset;
+use parvo::scenes::textured_quad::{quad, QuadRenderer, QuadVertex};
+use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::{texture, vk, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 03: tiling, address modes, and float precision far from the origin.
@@ -231,7 +231,7 @@ pub fn predicted_bound(k: u32, sub_texel_bits: u32) -> f64 {
 }
 
 /// Largest difference, in 8-bit levels, between `img` and the exact bilinear result at the
-/// offset: Vulkan's filtering equations in f64 on the CPU (`parvo::reference_sampler`, no
+/// offset: Vulkan's filtering equations in f64 on the CPU (`parvo::texture::reference_sampler`, no
 /// rounding), at every pixel centre, the coordinate computed in f64 too.
 pub fn error_vs_exact(img: &image::RgbaImage, tile: &image::RgbaImage, offset: f64) -> f64 {
     let reference = RefImage::from_unorm8(2, [tile.width(), tile.height(), 1], &[tile.as_raw().clone()]);

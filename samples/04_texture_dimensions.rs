@@ -30,9 +30,10 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::{Mat3, Vec3};
-use parvo::commands::draw;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageDesc};
+use parvo::vulkan::commands::draw;
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageDesc};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 04: a 1D colormap, slices of a 3D volume, and an X-ray through it.

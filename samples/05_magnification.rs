@@ -34,7 +34,8 @@ use std::sync::Arc;
 
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, OffscreenTarget};
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, OffscreenTarget};
 use parvo::{Result, Sampler, SamplerDesc};
 
 /// Lesson 05: magnification with nearest and linear filtering.
@@ -140,7 +141,7 @@ pub fn render(
     target.render("magnify", [0.0; 4], |cmd| {
         pipeline.bind(cmd, Some(set.set));
         pipeline.push(cmd, &push);
-        parvo::commands::draw(device, cmd, 3);
+        parvo::vulkan::commands::draw(device, cmd, 3);
         Ok(())
     })?;
     target.read_rgba8()

@@ -40,7 +40,7 @@
 //! "linear-mipmap-nearest". In OpenGL's naming (filter first, then mip selection) the second,
 //! bilinear inside the nearest level, is `GL_LINEAR_MIPMAP_NEAREST`, and the third, nearest
 //! texel in each of the two nearest levels then blended, is `GL_NEAREST_MIPMAP_LINEAR`. The
-//! slide swapped them; the presets in `engine/sampler.rs` give all three namings.
+//! slide swapped them; the presets in `engine/vulkan/sampler.rs` give all three namings.
 //!
 //! ## Try this
 //! - `--mode nearest-mipmap-nearest --lod-bias -2` and watch the noise come back near the
@@ -54,8 +54,8 @@ use std::sync::Arc;
 
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::mip_chain::{self, FilterMode, MipChain};
-use parvo::plane_scene::{plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::scenes::plane::{plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::texture::mip_chain::{self, FilterMode, MipChain};
 use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
 
 /// Lesson 06: minification, mip chains and the four mip modes.

@@ -11,7 +11,7 @@
 //! **Anisotropic** filtering keeps that detail. The slide explains it with **RIP maps**:
 //! besides the square levels store every anisotropic halving (256×128, 128×256, 128×64, …)
 //! and read the one whose aspect matches the footprint, at about 4 times the memory of the
-//! texture instead of 4/3 (`engine/mip_chain.rs`, `rip_map_bytes`). Real GPUs do it
+//! texture instead of 4/3 (`engine/texture/mip_chain.rs`, `rip_map_bytes`). Real GPUs do it
 //! differently, as the Vulkan spec's note describes: with `η = min(ρmax/ρmin, maxAnisotropy)`
 //! take `N = ⌈η⌉` trilinear samples spread along the footprint's major axis at the finer
 //! LOD `log2(ρmax/η)`, and average them. Each ×2 of the maximum doubles the samples (cost)
@@ -44,9 +44,9 @@ use std::sync::Arc;
 
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::metrics::flip_mean;
-use parvo::mip_chain::{self, FilterMode, MipChain};
-use parvo::plane_scene::{median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::measure::metrics::flip_mean;
+use parvo::scenes::plane::{median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::texture::mip_chain::{self, FilterMode, MipChain};
 use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
 
 /// Lesson 07: trilinear against hardware and shader anisotropic filtering.

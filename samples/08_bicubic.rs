@@ -33,9 +33,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::Parser;
-use parvo::commands::draw;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image};
+use parvo::vulkan::commands::draw;
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 08: nearest, bilinear and three bicubic filters on a strongly magnified texture.

@@ -32,9 +32,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::Parser;
-use parvo::commands::draw;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageView};
+use parvo::vulkan::commands::draw;
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageView};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 09: texture combine modes and component swizzles.

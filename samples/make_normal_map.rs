@@ -1,7 +1,7 @@
 //! # A command: turn an equirectangular height map into a tangent-space normal map
 //!
 //! Slide part 2, "Normal mapping" [Normal mapping, Модуляция нормалей], the normal map itself.
-//! No GPU: `parvo::normal_map` does finite differences with the real spacing on the sphere
+//! No GPU: `parvo::shading::normal_map` does finite differences with the real spacing on the sphere
 //! (the poles handled explicitly), encodes (x, y, z) → ((x, y, z) + 1) / 2 (the slide's
 //! inverse formula has −1 instead of +1: an erratum) and this command writes the PNG, so you
 //! can look at it, and prints the mean blue channel.
@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
-use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
+use parvo::shading::normal_map::{self, HeightMap, NormalMap, Relief};
 
 /// Command-line options.
 #[derive(Parser, Debug)]

@@ -35,10 +35,10 @@ use std::time::Instant;
 
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::metrics::{flip_mean, psnr_db};
-use parvo::mip_chain::{self, area_reference, FilterMode, MipChain};
-use parvo::plane_scene::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
-use parvo::plot::{self, PlotSpec, Series};
+use parvo::measure::metrics::{flip_mean, psnr_db};
+use parvo::measure::plot::{self, PlotSpec, Series};
+use parvo::scenes::plane::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::texture::mip_chain::{self, area_reference, FilterMode, MipChain};
 use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
 
 #[allow(dead_code)] // only the blit loop and its upload are used here

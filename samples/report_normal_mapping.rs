@@ -15,7 +15,7 @@
 //!   sphere tessellation: triangles, GPU time, and the error against the analytic per-pixel
 //!   answer max(0, n·l) on the exact sphere.
 //!
-//! The plots are log-log, with titles, axis labels and legends (`parvo::plot`).
+//! The plots are log-log, with titles, axis labels and legends (`parvo::measure::plot`).
 //!
 //! Validation is off here so the timings measure the driver, not the layer; the tests run
 //! the same code with validation on.
@@ -28,10 +28,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
-use parvo::normal_truth;
-use parvo::plot::{write_png, PlotSpec, Series};
-use parvo::sphere::{SphereMesh, VertexLayout};
-use parvo::tangent_frames::TangentFrame;
+use parvo::geometry::sphere::{SphereMesh, VertexLayout};
+use parvo::measure::normal_truth;
+use parvo::measure::plot::{write_png, PlotSpec, Series};
+use parvo::shading::tangent_frames::TangentFrame;
 use parvo::{vk, Device, DeviceConfig, Error, Result, Validation};
 
 /// Frames thrown away before timing (the first pays for shader compilation in the driver).

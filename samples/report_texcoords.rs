@@ -18,8 +18,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use parvo::lesson::{self, create_parent, CommonArgs};
-use parvo::plane_scene::median;
-use parvo::plot::{write_png, PlotSpec, Series};
+use parvo::measure::plot::{write_png, PlotSpec, Series};
+use parvo::scenes::plane::median;
 use parvo::{Device, DeviceConfig, Error, Result, Validation};
 
 #[allow(dead_code)]
@@ -141,7 +141,7 @@ fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) ->
 
 fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut String) -> Result<()> {
     use lesson02::{level_of, PerPixel, ProjectionScene};
-    use parvo::lod_check::{seam_mask, wrong_lod_pixels};
+    use parvo::measure::lod_check::{seam_mask, wrong_lod_pixels};
     let size = 512;
     let scene = ProjectionScene::new(device, size)?;
     let mask = seam_mask(&scene.seam_camera(), size, size);

@@ -20,15 +20,15 @@
 //!
 //! It also writes the normal map it generated from the height map,
 //! `task6_earth_normal_map.png`, and prints its mean blue. All three textures get a full mip
-//! chain built on the CPU (`parvo::mip_chain`: sRGB colour averaged in linear light, the
+//! chain built on the CPU (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the
 //! normal map averaged and renormalised, the mask averaged) and are sampled trilinearly, so
 //! the coastlines towards the limb, where one pixel covers many texels, do not alias.
 //!
 //! **Errata.** The slide's encoding formula (R, G, B) = ((x, y, z) − 1) / 2 is wrong; it is
-//! ((x, y, z) + 1) / 2 (see `parvo::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
+//! ((x, y, z) + 1) / 2 (see `parvo::shading::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
 //! NaN where n ∥ ±(1,1,1)/√3 and rotates the relief by an arbitrary angle elsewhere;
 //! `--frame slide` shows it (the shader then calls the slide's `calcNormalFromNormalMap`,
-//! compiled as written). `docs/normal_mapping.md` has the measurements (`parvo::normal_truth`).
+//! compiled as written). `docs/normal_mapping.md` has the measurements (`parvo::measure::normal_truth`).
 //!
 //! **Try this.**
 //! * `--frame slide`: the mountains are lit from the wrong side, differently in each place;
@@ -46,15 +46,16 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::{DMat3, DVec3, Mat4, Vec3};
-use parvo::camera::Camera;
+use parvo::geometry::camera::Camera;
+use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
 use parvo::lesson::{self, CommonArgs};
-use parvo::normal_map::{self, HeightMap, NormalMap, Relief};
-use parvo::normal_truth::SphereView;
-use parvo::sphere::{self, SphereMesh, VertexLayout};
-use parvo::sphere_pass::SpherePass;
-use parvo::tangent_frames::TangentFrame;
+use parvo::measure::normal_truth::SphereView;
+use parvo::scenes::sphere_pass::SpherePass;
+use parvo::shading::normal_map::{self, HeightMap, NormalMap, Relief};
+use parvo::shading::tangent_frames::TangentFrame;
 use parvo::texture::upload_with_mips;
-use parvo::{shaders, vk, Device, FilterMode, Image, OffscreenTarget, Result, Sampler, SamplerDesc};
+use parvo::vulkan::shaders;
+use parvo::{vk, Device, FilterMode, Image, OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// The Earth textures, next to their provenance (`assets/earth/PROVENANCE.md`).
 pub const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth");
@@ -137,7 +138,7 @@ impl Options {
         }
     }
 
-    /// The view the CPU truth (`parvo::normal_truth`) is computed for: the GPU's camera,
+    /// The view the CPU truth (`parvo::measure::normal_truth`) is computed for: the GPU's camera,
     /// model rotation and image size.
     pub fn view(&self) -> SphereView {
         SphereView { camera: self.camera(), model: self.model(), width: self.width, height: self.height }

@@ -4,7 +4,7 @@
 //! [Задача #7]: "make a class `MeshObjFile` whose constructor takes the path of an `.obj`
 //! file and loads it; load three objects: a cube, a sphere and a house."
 //!
-//! `MeshObjFile::new(path)` (in `engine/mesh_obj.rs`) reads the file, checks every line,
+//! `MeshObjFile::new(path)` (in `engine/mesh_obj/mod.rs`) reads the file, checks every line,
 //! cuts polygons into triangles (ear clipping, correct for concave ones), computes missing
 //! normals and turns each distinct position/uv/normal triple into one GPU vertex. This
 //! lesson loads `assets/cube.obj`, `assets/sphere.obj` and `assets/house.obj`, prints each
@@ -37,10 +37,11 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::{Mat4, Vec3, Vec4};
-use parvo::gpu_mesh::{load_srgb_texture_with_mips, upload_srgb_with_mips};
 use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::mesh_obj::gpu_mesh::{load_srgb_texture_with_mips, upload_srgb_with_mips};
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
-use parvo::{shaders, vk, Binding, Buffer, DescriptorSet, Device, GpuMesh, GraphicsDesc, GraphicsPipeline, Image};
+use parvo::vulkan::shaders;
+use parvo::{vk, Binding, Buffer, DescriptorSet, Device, GpuMesh, GraphicsDesc, GraphicsPipeline, Image};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Task #7: load OBJ meshes with MeshObjFile and draw them lit and textured.

@@ -1,7 +1,7 @@
 #version 450
 // The tilted-plane scene (lessons 06, 07 and the filtering report): a textured ground plane
 // from under the camera to a far horizon, found per pixel by intersecting the view ray with
-// the plane y = 0. engine/plane_scene.rs computes the same mapping on the CPU.
+// the plane y = 0. engine/scenes/plane.rs computes the same mapping on the CPU.
 //
 // HARDWARE:     texture(): the sampler decides (filters, mip mode, hardware anisotropy).
 // SHADER_ANISO: the N-sample scheme of the Vulkan spec's note, written out: N = ceil(eta)

@@ -2,7 +2,7 @@
 // Evaluates every tangent frame of include/tangent_frames.glsl and the slide's own
 // calcNormalFromNormalMap (include/normal_map_slide.glsl, through a real texture fetch) on a
 // buffer of test cases, so tests/tangent_frames.rs can compare the *compiled* GLSL with the
-// Rust reference in engine/tangent_frames.rs.
+// Rust reference in engine/shading/tangent_frames.rs.
 
 layout(local_size_x = 64) in;
 

@@ -9,9 +9,9 @@ mod lesson02;
 use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
 use glam::Vec2;
 use lesson02::{level_of, PerPixel, ProjectionScene};
-use parvo::icosphere::Icosphere;
-use parvo::lod_check::{seam_mask, wrong_lod_pixels};
-use parvo::uv_projection::{project_all, split_seam, Projection};
+use parvo::geometry::icosphere::Icosphere;
+use parvo::geometry::uv_projection::{project_all, split_seam, Projection};
+use parvo::measure::lod_check::{seam_mask, wrong_lod_pixels};
 
 fn spans(uvs: &[Vec2], indices: &[u32]) -> Vec<f32> {
     indices

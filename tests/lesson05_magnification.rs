@@ -36,7 +36,7 @@ fn screenshot() {
 /// 2D; see `tests/sampling_reference.rs` for the derivation).
 #[test]
 fn blocks_against_blur() {
-    use parvo::reference_sampler::{RefImage, ReferenceSampler};
+    use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
     use parvo::SamplerDesc;
     let device = lavapipe();
     let tex = lesson05::small_texture(16);

@@ -8,7 +8,7 @@ mod common;
 mod lesson06;
 
 use common::{assert_clean, check_screenshot, flip_mean, lavapipe, Thresholds};
-use parvo::plane_scene::{ground_truth, plane_texture, PlaneCamera};
+use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera};
 use parvo::SamplerDesc;
 
 /// Test size: small enough for a few seconds on lavapipe, large enough to show the horizon.

@@ -8,7 +8,7 @@ mod common;
 mod lesson07;
 
 use common::{assert_clean, check_screenshot, flip_mean, lavapipe, Thresholds};
-use parvo::plane_scene::{ground_truth, plane_texture, PlaneCamera};
+use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera};
 
 const SIZE: (u32, u32) = (256, 192);
 

@@ -9,7 +9,7 @@ mod common;
 mod lesson06;
 
 use common::{assert_clean, lavapipe};
-use parvo::mip_chain::{self, area_reference, level_extents, FilterMode, MipChain, MipLevel};
+use parvo::texture::mip_chain::{self, area_reference, level_extents, FilterMode, MipChain, MipLevel};
 use parvo::vk;
 
 /// The slide's example: 256×64 has 9 levels, each dimension halving and clamped at 1, and the

@@ -1,4 +1,4 @@
-//! The GPU's sampler against parvo's CPU reference sampler (`engine/reference_sampler.rs`).
+//! The GPU's sampler against parvo's CPU reference sampler (`engine/texture/reference_sampler.rs`).
 //!
 //! Each case is a full-screen draw whose fragment shader samples at
 //! `coord = origin + dx·x + dy·y` (`shaders-glsl/sample_affine.frag`), so the coordinate
@@ -24,9 +24,10 @@ mod common;
 use std::sync::Arc;
 
 use common::{assert_clean, lavapipe};
-use parvo::mip_chain::{level_count, FilterMode, MipChain};
-use parvo::reference_sampler::{RefImage, ReferenceSampler};
-use parvo::{shaders, texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageDesc};
+use parvo::texture::mip_chain::{level_count, FilterMode, MipChain};
+use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
+use parvo::vulkan::shaders;
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageDesc};
 use parvo::{OffscreenTarget, Sampler, SamplerDesc};
 
 /// Target size: 64×64 pixels is 4096 checked samples per case and a few ms on lavapipe.
@@ -126,7 +127,7 @@ fn render_case(
         .render(case.name, [0.0; 4], |cmd| {
             pipeline.bind(cmd, Some(set.set));
             pipeline.push(cmd, &push);
-            parvo::commands::draw(device, cmd, 3);
+            parvo::vulkan::commands::draw(device, cmd, 3);
             Ok(())
         })
         .unwrap();
@@ -404,7 +405,7 @@ fn shader_anisotropy_matches_the_anisotropic_reference() {
                 .render("shader aniso", [0.0; 4], |cmd| {
                     pipeline.bind(cmd, Some(set.set));
                     pipeline.push(cmd, &push);
-                    parvo::commands::draw(&device, cmd, 3);
+                    parvo::vulkan::commands::draw(&device, cmd, 3);
                     Ok(())
                 })
                 .unwrap();

@@ -1,12 +1,12 @@
 //! The compiled GLSL of `shaders-glsl/include/tangent_frames.glsl` and of the slide's
 //! `calcNormalFromNormalMap` (`include/normal_map_slide.glsl`), run on the GPU by
 //! `shaders-glsl/tangent_frames_test.comp` over thousands of random inputs and the hard cases,
-//! compared with the Rust reference in `engine/tangent_frames.rs`.
+//! compared with the Rust reference in `engine/shading/tangent_frames.rs`.
 
 use std::sync::Arc;
 
 use glam::{Vec2, Vec3, Vec4};
-use parvo::tangent_frames::{self as tf, TangentFrame};
+use parvo::shading::tangent_frames::{self as tf, TangentFrame};
 use parvo::{
     vk, Binding, Buffer, ComputePipeline, DescriptorSet, Device, DeviceConfig, Sampler, SamplerDesc, Validation,
 };
@@ -144,7 +144,7 @@ fn compiled_glsl_matches_the_rust_reference() {
     // The slide's function samples a texture: a 16×16 map of random encoded normals, read
     // with a NEAREST sampler at texel centres, so the fetch returns exactly one texel.
     let mut rng = Lcg(7);
-    let texels: Vec<[u8; 3]> = (0..TEX * TEX).map(|_| parvo::normal_map::encode(rng.hemisphere())).collect();
+    let texels: Vec<[u8; 3]> = (0..TEX * TEX).map(|_| parvo::shading::normal_map::encode(rng.hemisphere())).collect();
     let img = image::RgbaImage::from_fn(TEX, TEX, |x, y| {
         let [r, g, b] = texels[(y * TEX + x) as usize];
         image::Rgba([r, g, b, 255])
@@ -173,13 +173,13 @@ fn compiled_glsl_matches_the_rust_reference() {
     )
     .unwrap();
     let pipeline =
-        ComputePipeline::new(&device, "frame test", parvo::shaders::TANGENT_FRAMES_TEST_COMP, &[set.layout], 4)
+        ComputePipeline::new(&device, "frame test", parvo::vulkan::shaders::TANGENT_FRAMES_TEST_COMP, &[set.layout], 4)
             .unwrap();
     device
         .submit_once("frame test", |cmd| {
             pipeline.dispatch(cmd, set.set, &count, [count.div_ceil(64), 1, 1]);
             // The shader's storage writes must be visible to the host reading `outputs`.
-            parvo::commands::memory_barrier(
+            parvo::vulkan::commands::memory_barrier(
                 &device,
                 cmd,
                 (vk::PipelineStageFlags2::COMPUTE_SHADER, vk::AccessFlags2::SHADER_STORAGE_WRITE),

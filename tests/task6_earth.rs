@@ -9,10 +9,10 @@ mod task6;
 
 use common::{assert_clean, check_screenshot, lavapipe, Thresholds};
 use glam::DVec3;
-use parvo::normal_map::uv_to_lat_lon;
-use parvo::normal_truth;
-use parvo::sphere::{self, SphereMesh, VertexLayout};
-use parvo::tangent_frames::TangentFrame;
+use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
+use parvo::measure::normal_truth;
+use parvo::shading::normal_map::uv_to_lat_lon;
+use parvo::shading::tangent_frames::TangentFrame;
 use parvo::vk;
 
 /// Smooth shading and photographs: identical run to run on one machine. A mean FLIP of 0.02
@@ -45,7 +45,7 @@ fn screenshots_of_the_three_stages() {
 /// the normal map's small levels are renormalised (a plain average would shorten them).
 #[test]
 fn earth_textures_are_uploaded_with_full_mip_chains() {
-    use parvo::mip_chain::{self, FilterMode, MipChain};
+    use parvo::texture::mip_chain::{self, FilterMode, MipChain};
     let device = lavapipe();
     let opts = small(64, 64);
     let textures = task6::load_textures(&device, &opts).unwrap();
@@ -100,7 +100,7 @@ fn earth_textures_are_uploaded_with_full_mip_chains() {
 /// little more than the box, and FLIP counts blur about as it counts aliasing.
 #[test]
 fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
-    use parvo::mip_chain::srgb_to_linear;
+    use parvo::texture::mip_chain::srgb_to_linear;
     use parvo::{FilterMode, MipChain};
     let device = lavapipe();
     let opts = small(256, 256);
@@ -258,9 +258,12 @@ fn per_pixel_lighting_beats_per_vertex_lighting() {
 #[test]
 fn earth_normal_map_is_blue_with_tilted_mountains() {
     let grey = parvo::texture::load_luma8(&std::path::Path::new(task6::ASSETS).join("earth-topology.png")).unwrap();
-    let heights =
-        parvo::normal_map::HeightMap::from_gray8(&grey, parvo::normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL).unwrap();
-    let map = parvo::normal_map::NormalMap::from_height_map(&heights, &Default::default()).unwrap();
+    let heights = parvo::shading::normal_map::HeightMap::from_gray8(
+        &grey,
+        parvo::shading::normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL,
+    )
+    .unwrap();
+    let map = parvo::shading::normal_map::NormalMap::from_height_map(&heights, &Default::default()).unwrap();
     assert!(map.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5 && n.z > 0.0));
     let blue = map.mean_blue();
     assert!(blue > 0.95 && blue < 1.0, "mean blue {blue}");

@@ -153,7 +153,7 @@ impl SphereMesh {
                 // Pole vertices take their segment's middle u (the last column's is unused).
                 let pole = r == 0 || r == rings;
                 let u = (f64::from(s) + if pole { 0.5 } else { 0.0 }) / f64::from(segments);
-                let (lat, lon) = crate::normal_map::uv_to_lat_lon(u, v);
+                let (lat, lon) = crate::shading::normal_map::uv_to_lat_lon(u, v);
                 positions.push(lat_lon_to_dir(lat, lon).as_vec3());
                 uvs.push(Vec2::new(u as f32, v as f32));
             }
@@ -327,7 +327,8 @@ impl SphereMesh {
 pub fn max_depth(segments: u32) -> f64 {
     let rings = (segments / 2).max(2);
     let p = |r: u32, s: f64| {
-        let (lat, lon) = crate::normal_map::uv_to_lat_lon(s / f64::from(segments), f64::from(r) / f64::from(rings));
+        let (lat, lon) =
+            crate::shading::normal_map::uv_to_lat_lon(s / f64::from(segments), f64::from(r) / f64::from(rings));
         lat_lon_to_dir(lat, lon)
     };
     let mut worst = 0.0f64;
@@ -404,7 +405,7 @@ mod tests {
     fn uv_matches_the_equirectangular_images() {
         // u = 0.5 is longitude 0 (+z); v = 0 the north pole (+y); u = 0.75 is 90° east (+x).
         let d = |u: f64, v: f64| {
-            let (lat, lon) = crate::normal_map::uv_to_lat_lon(u, v);
+            let (lat, lon) = crate::shading::normal_map::uv_to_lat_lon(u, v);
             lat_lon_to_dir(lat, lon)
         };
         assert!((d(0.5, 0.5) - DVec3::Z).length() < 1e-12);

@@ -1,7 +1,7 @@
 //! Projected texture coordinates: instead of storing a (u, v) per vertex, project the object
 //! onto a plane, a cylinder or a sphere and use the projection's coordinates.
 //!
-//! Conventions match [`crate::sphere`] (and the equirectangular Earth images): y is up,
+//! Conventions match [`crate::geometry::sphere`] (and the equirectangular Earth images): y is up,
 //! longitude λ = atan2(x, z) is 0 towards +z and grows towards +x; u = λ/2π + 0.5 runs from 0
 //! at λ = −180° to 1 at +180°, so the **seam** (u jumps from 1 back to 0) is the half-plane
 //! x = 0, z < 0. v runs from 0 at the top to 1 at the bottom.
@@ -9,7 +9,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::sphere::dir_to_uv;
+use crate::geometry::sphere::dir_to_uv;
 
 /// The three projections of the slide.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,7 +68,7 @@ pub fn project_all(positions: &[Vec3], projection: Projection) -> Vec<Vec2> {
 /// What duplication cannot fix: a triangle that *contains* a pole has vertices all around it,
 /// so its u values span more than half the texture even after the split (the usual remedy is
 /// a vertex at the pole duplicated per triangle, with u the mean of the other two, as
-/// [`crate::sphere`] builds its poles). Fails if the arrays' lengths disagree or an index is
+/// [`crate::geometry::sphere`] builds its poles). Fails if the arrays' lengths disagree or an index is
 /// out of range.
 pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut [u32]) -> Result<usize> {
     if positions.len() != uvs.len() || indices.len() % 3 != 0 {

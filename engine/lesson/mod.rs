@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use crate::device::{Device, DeviceConfig};
 use crate::error::{Error, Result};
+use crate::vulkan::device::{Device, DeviceConfig};
 
 /// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
 #[derive(Clone, Debug, clap::Args)]

@@ -5,8 +5,8 @@
 //! neighbours. With a texture whose levels have distinct colours ("level-coded"), the level
 //! each pixel read can be read back and compared with its surroundings.
 
-use crate::camera::Camera;
-use crate::sphere::{dir_to_uv, ray_unit_sphere};
+use crate::geometry::camera::Camera;
+use crate::geometry::sphere::{dir_to_uv, ray_unit_sphere};
 
 /// Which pixels of a `width`×`height` view of the unit sphere lie on its seam: a CPU ray cast
 /// finds the sphere point under each pixel centre, and a pixel is on the seam if u wraps (jumps by

@@ -12,10 +12,10 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::camera::Camera;
 use crate::error::Result;
-use crate::normal_map;
-use crate::sphere::{self, SphereMesh, VertexLayout};
+use crate::geometry::camera::Camera;
+use crate::geometry::sphere::{self, SphereMesh, VertexLayout};
+use crate::shading::normal_map;
 
 /// The unit sphere as the GPU drew it: its rotation, the camera and the image size. Each
 /// reference image has one entry per pixel, row by row from the top, like a readback.

@@ -12,13 +12,13 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::buffer::Buffer;
-use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::image::Image;
 use crate::mesh_obj::{Interleaved, MeshObjFile, MeshPart};
-use crate::mip_chain::FilterMode;
 use crate::texture;
+use crate::texture::mip_chain::FilterMode;
+use crate::vulkan::buffer::Buffer;
+use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
 
 /// The vertex and index buffers of one mesh, and its draw calls.
 pub struct GpuMesh {
@@ -110,7 +110,7 @@ pub fn load_srgb_texture_with_mips(device: &Arc<Device>, path: &Path) -> Result<
 }
 
 /// Uploads an sRGB picture with its full mip chain, averaged in linear light by the exact
-/// area filter of [`crate::mip_chain`].
+/// area filter of [`crate::texture::mip_chain`].
 pub fn upload_srgb_with_mips(device: &Arc<Device>, name: &str, img: &image::RgbaImage) -> Result<Image> {
     let (image, _ms) = texture::upload_with_mips(
         device,

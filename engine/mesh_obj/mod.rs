@@ -12,7 +12,7 @@
 //! Loading happens in four steps, each in its own file:
 //! 1. `mesh_obj/parse.rs`: a line scanner checks every statement and every index (with
 //!    the file and line in every message, overflow-free relative indices, non-finite numbers);
-//! 2. [`crate::triangulate`]: faces with more than three corners are cut by ear clipping,
+//! 2. [`triangulate`](mod@crate::mesh_obj::triangulate): faces with more than three corners are cut by ear clipping,
 //!    which is correct for concave polygons (a fan is not);
 //! 3. `mesh_obj/normals.rs`: normals computed where missing, smooth or flat by smoothing
 //!    group or crease angle;
@@ -22,9 +22,11 @@
 //! each line (see `mesh_obj/mtl.rs`). Bad input never panics: it is an [`Error::Obj`] naming
 //! the file and line, or, where skipping is safe, an [`ObjWarning`] returned to the caller.
 
+pub mod gpu_mesh;
 mod mtl;
 mod normals;
 pub(crate) mod parse;
+pub mod triangulate;
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -35,7 +37,7 @@ use std::time::{Duration, Instant};
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::triangulate::{triangulate, Method, MAX_CONCAVE_CORNERS};
+use crate::mesh_obj::triangulate::{triangulate, Method, MAX_CONCAVE_CORNERS};
 pub use mtl::{Material, TextureMap, TextureOptions};
 use parse::{RawObj, Warnings, MISSING};
 

@@ -472,7 +472,9 @@ impl Scanner<'_> {
             self.raw.corners.truncate(first);
             return Err(self.err(no, format!("a face needs at least three corners, this one has {count}")));
         }
-        if count > crate::triangulate::MAX_CONCAVE_CORNERS.max(1 << 20) || self.raw.corners.len() >= MISSING as usize {
+        if count > crate::mesh_obj::triangulate::MAX_CONCAVE_CORNERS.max(1 << 20)
+            || self.raw.corners.len() >= MISSING as usize
+        {
             return Err(self.err(no, format!("a face of {count} corners is beyond what parvo reads")));
         }
         self.raw.faces.push(Face {

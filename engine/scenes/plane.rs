@@ -15,16 +15,16 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::descriptors::{Binding, DescriptorSet};
-use crate::device::Device;
 use crate::error::Result;
-use crate::image::Image;
-use crate::mip_chain::{linear_to_srgb, srgb_to_linear};
-use crate::offscreen::OffscreenTarget;
-use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
-use crate::reference_sampler::{supersample_pixel, RefImage};
-use crate::sampler::{Sampler, SamplerDesc};
-use crate::shaders;
+use crate::texture::mip_chain::{linear_to_srgb, srgb_to_linear};
+use crate::texture::reference_sampler::{supersample_pixel, RefImage};
+use crate::vulkan::descriptors::{Binding, DescriptorSet};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
+use crate::vulkan::offscreen::OffscreenTarget;
+use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::vulkan::sampler::{Sampler, SamplerDesc};
+use crate::vulkan::shaders;
 
 /// Where the camera is and how the texture lies on the plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -190,7 +190,7 @@ impl<'a> PlaneScene<'a> {
         self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
             pipeline.bind(cmd, Some(set.set));
             pipeline.push(cmd, &push);
-            crate::commands::draw(&self.device, cmd, 3);
+            crate::vulkan::commands::draw(&self.device, cmd, 3);
             Ok(())
         })
     }

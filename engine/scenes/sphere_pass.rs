@@ -6,20 +6,20 @@
 //! mesh's [`VertexLayout`], and a draw into an [`OffscreenTarget`]. [`SpherePass`] is that
 //! plumbing, so the lesson keeps only its choices.
 //!
-//! [`VertexLayout`]: crate::sphere::VertexLayout
+//! [`VertexLayout`]: crate::geometry::sphere::VertexLayout
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use crate::buffer::Buffer;
-use crate::descriptors::{Binding, DescriptorSet};
-use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::offscreen::OffscreenTarget;
-use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
-use crate::sampler::Sampler;
-use crate::sphere::SphereMesh;
+use crate::geometry::sphere::SphereMesh;
+use crate::vulkan::buffer::Buffer;
+use crate::vulkan::descriptors::{Binding, DescriptorSet};
+use crate::vulkan::device::Device;
+use crate::vulkan::offscreen::OffscreenTarget;
+use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::vulkan::sampler::Sampler;
 
 /// A sphere mesh on the GPU with its pipeline and descriptors: binding 0 is the uniform
 /// block (vertex and fragment stages), bindings 1.. the textures (fragment stage), all read
@@ -101,7 +101,7 @@ impl SpherePass {
         let alpha = if target.color.desc.format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 };
         target.render(what, [0.0, 0.0, 0.0, alpha], |cmd| {
             self.pipeline.bind(cmd, Some(self.set.set));
-            crate::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
+            crate::vulkan::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
             Ok(())
         })
     }

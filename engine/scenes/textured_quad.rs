@@ -7,16 +7,16 @@ use std::sync::Arc;
 use ash::vk;
 use glam::Mat3;
 
-use crate::buffer::Buffer;
-use crate::commands::draw_indexed_from;
-use crate::descriptors::{Binding, DescriptorSet};
-use crate::device::Device;
 use crate::error::Result;
-use crate::image::Image;
-use crate::offscreen::OffscreenTarget;
-use crate::pipeline::{GraphicsDesc, GraphicsPipeline};
-use crate::sampler::Sampler;
-use crate::shaders;
+use crate::vulkan::buffer::Buffer;
+use crate::vulkan::commands::draw_indexed_from;
+use crate::vulkan::descriptors::{Binding, DescriptorSet};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
+use crate::vulkan::offscreen::OffscreenTarget;
+use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::vulkan::sampler::Sampler;
+use crate::vulkan::shaders;
 
 /// One quad vertex: clip-space position and texture coordinate.
 #[repr(C)]

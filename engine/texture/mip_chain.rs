@@ -26,10 +26,10 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::buffer::{Buffer, MemoryLocation};
-use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::image::{texel_size, Image};
+use crate::vulkan::buffer::{Buffer, MemoryLocation};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::{texel_size, Image};
 
 /// Number of levels of a full chain: `floor(log2(largest dimension)) + 1`.
 pub fn level_count(width: u32, height: u32, depth: u32) -> u32 {
@@ -402,7 +402,7 @@ pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::I
         };
         // The copy's writes must be made visible to the host before we read the buffer: a
         // fence wait alone covers device accesses only.
-        crate::commands::memory_barrier(
+        crate::vulkan::commands::memory_barrier(
             device,
             cmd,
             (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),

@@ -1,4 +1,9 @@
-//! Loading image files and uploading texel data into sampled images.
+//! Textures: loading image files and uploading texel data into sampled images (here), mip
+//! chains and their exact CPU filter ([`mip_chain`]), and a CPU reference sampler that
+//! follows Vulkan's filtering equations ([`reference_sampler`]).
+
+pub mod mip_chain;
+pub mod reference_sampler;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -6,11 +11,11 @@ use std::time::Instant;
 
 use ash::vk;
 
-use crate::buffer::{Buffer, MemoryLocation};
-use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::image::{texel_size, Image, ImageDesc};
-use crate::mip_chain::{FilterMode, MipChain};
+use crate::texture::mip_chain::{FilterMode, MipChain};
+use crate::vulkan::buffer::{Buffer, MemoryLocation};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::{texel_size, Image, ImageDesc};
 
 /// Reads and decodes an image file, with errors that name the file.
 fn decode(path: &Path) -> Result<image::DynamicImage> {

@@ -27,7 +27,7 @@
 
 use ash::vk;
 
-use crate::sampler::SamplerDesc;
+use crate::vulkan::sampler::SamplerDesc;
 
 /// An image for the reference sampler: all its mip levels as `f32` RGBA texels.
 #[derive(Clone, Debug)]
@@ -45,7 +45,7 @@ impl RefImage {
             .iter()
             .enumerate()
             .map(|(l, bytes)| {
-                let e = crate::mip_chain::level_extent(extent[0], extent[1], extent[2], l as u32);
+                let e = crate::texture::mip_chain::level_extent(extent[0], extent[1], extent[2], l as u32);
                 (e, bytes.chunks_exact(4).map(|t| [t[0], t[1], t[2], t[3]].map(|c| f32::from(c) / 255.0)).collect())
             })
             .collect();

@@ -6,8 +6,8 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 pub use gpu_allocator::MemoryLocation;
 
-use crate::device::Device;
 use crate::error::{Error, Result, VkContext};
+use crate::vulkan::device::Device;
 
 /// A buffer and the memory bound to it; both are freed on `Drop`.
 pub struct Buffer {

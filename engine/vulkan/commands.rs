@@ -2,8 +2,8 @@
 
 use ash::vk;
 
-use crate::buffer::Buffer;
-use crate::device::Device;
+use crate::vulkan::buffer::Buffer;
+use crate::vulkan::device::Device;
 
 /// `vkCmdDraw`: `vertices` vertices, one instance.
 pub fn draw(device: &Device, cmd: vk::CommandBuffer, vertices: u32) {

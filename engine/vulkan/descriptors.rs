@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::device::Device;
 use crate::error::{Result, VkContext};
+use crate::vulkan::device::Device;
 
 /// One resource of a descriptor set, in binding order.
 #[derive(Clone, Copy, Debug)]

@@ -12,7 +12,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use crate::error::{Error, Result, VkContext};
-use crate::instance::{Instance, Validation};
+use crate::vulkan::instance::{Instance, Validation};
 
 /// How to choose the device.
 #[derive(Clone, Debug, Default)]

@@ -7,8 +7,8 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
-use crate::device::Device;
 use crate::error::{Error, Result, VkContext};
+use crate::vulkan::device::Device;
 
 /// What to create.
 #[derive(Clone, Debug)]

@@ -5,9 +5,9 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::device::Device;
 use crate::error::Result;
-use crate::image::Image;
+use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
 
 /// A `VkImageView` of every level and layer of an [`Image`], with a component mapping.
 pub struct ImageView {

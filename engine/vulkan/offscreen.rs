@@ -5,11 +5,11 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::buffer::{Buffer, MemoryLocation};
-use crate::device::Device;
 use crate::error::{Error, Result};
-use crate::image::{texel_size, Image, ImageDesc};
-use crate::timer::GpuTimer;
+use crate::vulkan::buffer::{Buffer, MemoryLocation};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::{texel_size, Image, ImageDesc};
+use crate::vulkan::timer::GpuTimer;
 
 /// Colour (and depth) images plus a timer for the pass.
 pub struct OffscreenTarget {
@@ -207,7 +207,7 @@ impl OffscreenTarget {
             };
             // The copy's writes must be made visible to the host before we read the buffer:
             // a fence wait alone covers device accesses only.
-            crate::commands::memory_barrier(
+            crate::vulkan::commands::memory_barrier(
                 &self.device,
                 cmd,
                 (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),

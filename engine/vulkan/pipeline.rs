@@ -7,10 +7,10 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::device::Device;
 use crate::error::{Result, VkContext};
+use crate::vulkan::device::Device;
 
-/// Creates a shader module from embedded SPIR-V words (see `parvo::shaders`).
+/// Creates a shader module from embedded SPIR-V words (see `parvo::vulkan::shaders`).
 fn shader_module(device: &Device, name: &str, words: &[u32]) -> Result<vk::ShaderModule> {
     let info = vk::ShaderModuleCreateInfo::default().code(words);
     // SAFETY: `words` is SPIR-V compiled by build.rs; the module is destroyed after pipeline creation.

@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::device::Device;
 use crate::error::{Error, Result, VkContext};
+use crate::vulkan::device::Device;
 
 /// Everything a `VkSampler` needs, spelled out.
 #[derive(Clone, Copy, Debug, PartialEq)]

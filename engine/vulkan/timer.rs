@@ -4,8 +4,8 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::device::Device;
 use crate::error::{Result, VkContext};
+use crate::vulkan::device::Device;
 
 /// A query pool of two timestamps (start, end) for one pass.
 pub struct GpuTimer {

@@ -1,6 +1,6 @@
 // Tangent frames for normal mapping: the columns of the returned mat3 are T (the map's +x,
 // east), B (the map's +y, north) and N (the map's +z, up), so the surface normal is
-// normalize(tbn * nTex). Mirrored line by line in Rust by engine/tangent_frames.rs, which
+// normalize(tbn * nTex). Mirrored line by line in Rust by engine/shading/tangent_frames.rs, which
 // tests/tangent_frames.rs compares with this compiled code.
 
 #ifndef TANGENT_FRAMES_GLSL
