@@ -46,7 +46,7 @@ use parvo::lesson::{self, grid, save_png, CommonArgs};
 use parvo::vulkan::commands::draw_indexed;
 use parvo::vulkan::shaders;
 use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, FilterMode, GraphicsDesc, GraphicsPipeline};
-use parvo::{Image, ImageDesc, OffscreenTarget, Result, Sampler, SamplerDesc};
+use parvo::{ImageDesc, OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 02: projected texture coordinates on the CPU and per pixel.
 #[derive(Parser, Debug)]
@@ -131,8 +131,6 @@ pub struct ProjectionScene {
     per_pixel: Vec<GraphicsPipeline>,
     grid_set: DescriptorSet,
     level_set: DescriptorSet,
-    _samplers: [Sampler; 2],
-    _images: [Image; 2],
     /// The mesh both paths draw, made once: an icosphere with no UVs of its own.
     sphere: Icosphere,
     /// Its positions and indices on the GPU, for the per-pixel path (which reads nothing else).
@@ -196,12 +194,12 @@ impl ProjectionScene {
         let grid_set = DescriptorSet::new(
             device,
             "grid",
-            &[Binding::Texture { view: grid_image.view, sampler: trilinear.raw, stages: frag }],
+            &[Binding::Texture { image: grid_image.clone(), sampler: trilinear.clone(), stages: frag }],
         )?;
         let level_set = DescriptorSet::new(
             device,
             "levels",
-            &[Binding::Texture { view: level_image.view, sampler: nearest.raw, stages: frag }],
+            &[Binding::Texture { image: level_image.clone(), sampler: nearest.clone(), stages: frag }],
         )?;
 
         let pos_uv_bindings = [vk::VertexInputBindingDescription {
@@ -271,8 +269,6 @@ impl ProjectionScene {
             per_pixel,
             grid_set,
             level_set,
-            _samplers: [trilinear, nearest],
-            _images: [grid_image, level_image],
             sphere,
             sphere_positions,
             sphere_indices,

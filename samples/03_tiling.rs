@@ -104,7 +104,7 @@ pub fn draw_full(
 ) -> Result<image::RgbaImage> {
     let image = texture::upload_rgba8(device, "lesson 03 texture", tex, vk::Format::R8G8B8A8_UNORM)?;
     let sampler = Sampler::new(device, "lesson 03 sampler", sampler)?;
-    let renderer = QuadRenderer::new(device, image, sampler, (size, size))?;
+    let renderer = QuadRenderer::new(device, &image, &sampler, (size, size))?;
     Ok(renderer.draw(&[quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1)], Mat3::IDENTITY)?.0)
 }
 
@@ -166,7 +166,7 @@ impl PrecisionScene {
     pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
         let texture = texture::upload_rgba8(device, "noise tile", &noise_tile(16), vk::Format::R8G8B8A8_UNORM)?;
         let sampler = Sampler::new(device, "repeat", SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT))?;
-        Ok(PrecisionScene { renderer: QuadRenderer::new(device, texture, sampler, (size, size))? })
+        Ok(PrecisionScene { renderer: QuadRenderer::new(device, &texture, &sampler, (size, size))? })
     }
 
     /// Naive: the offset goes into the float32 vertex UVs as it is.

@@ -85,7 +85,7 @@ const PHANTOM: [Ellipsoid; 10] = [
 ];
 
 /// The phantom's density at a point of [−1, 1]³ (the sum over the ellipsoids containing it).
-pub fn phantom_density(p: Vec3) -> f32 {
+fn phantom_density(p: Vec3) -> f32 {
     PHANTOM
         .iter()
         .filter(|e| {
@@ -101,7 +101,7 @@ pub fn phantom_density(p: Vec3) -> f32 {
 
 /// The phantom sampled at voxel centres into an `n`³ R8 volume (x fastest, then y, then z).
 /// Densities lie in [0, 1]; they are stored as `round(255 · density)`.
-pub fn phantom_volume(n: u32) -> Vec<u8> {
+fn phantom_volume(n: u32) -> Vec<u8> {
     let mut voxels = Vec::with_capacity((n * n * n) as usize);
     let coord = |i: u32| (i as f32 + 0.5) / n as f32 * 2.0 - 1.0;
     for z in 0..n {
@@ -118,7 +118,7 @@ pub fn phantom_volume(n: u32) -> Vec<u8> {
 
 /// A 256-entry colormap from black through purple and orange to pale yellow ("inferno"-like),
 /// as RGBA8 texels for a 1D texture.
-pub fn colormap() -> Vec<u8> {
+fn colormap() -> Vec<u8> {
     const STOPS: [(f32, [f32; 3]); 5] = [
         (0.0, [0.0, 0.0, 0.02]),
         (0.3, [0.34, 0.06, 0.43]),
@@ -159,17 +159,14 @@ struct XrayPush {
 }
 
 /// The lesson's textures and pipelines.
-pub struct VolumeScene {
+struct VolumeScene {
     // Drop order: pipelines, then the set, then the samplers and images it points at.
     strip: GraphicsPipeline,
     slice: GraphicsPipeline,
     xray: GraphicsPipeline,
     set: DescriptorSet,
-    _samplers: [Sampler; 2],
     /// The 3D texture (`R8_UNORM`).
-    pub volume: Image,
-    /// The 1D texture (256 × `R8G8B8A8_UNORM`).
-    pub colormap: Image,
+    pub volume: Arc<Image>,
     target: OffscreenTarget,
     device: Arc<Device>,
 }
@@ -211,8 +208,8 @@ impl VolumeScene {
             device,
             "volume + colormap",
             &[
-                Binding::Texture { view: volume.view, sampler: volume_sampler.raw, stages: frag },
-                Binding::Texture { view: colormap.view, sampler: colormap_sampler.raw, stages: frag },
+                Binding::Texture { image: volume.clone(), sampler: volume_sampler.clone(), stages: frag },
+                Binding::Texture { image: colormap.clone(), sampler: colormap_sampler.clone(), stages: frag },
             ],
         )?;
         let format = vk::Format::R8G8B8A8_UNORM;
@@ -230,17 +227,7 @@ impl VolumeScene {
         let slice = pipeline("volume slice", shaders::VOLUME_SLICE_FRAG, std::mem::size_of::<SlicePush>())?;
         let xray = pipeline("volume x-ray", shaders::VOLUME_XRAY_FRAG, std::mem::size_of::<XrayPush>())?;
         let target = OffscreenTarget::new(device, "lesson 04 target", size, size, format, false)?;
-        Ok(VolumeScene {
-            strip,
-            slice,
-            xray,
-            set,
-            _samplers: [volume_sampler, colormap_sampler],
-            volume,
-            colormap,
-            target,
-            device: device.clone(),
-        })
+        Ok(VolumeScene { strip, slice, xray, set, volume, target, device: device.clone() })
     }
 
     fn draw_fullscreen<T: bytemuck::Pod>(
@@ -290,7 +277,7 @@ impl VolumeScene {
 
 /// Allocates (without filling) a 256³ volume in `format` and returns the bytes the driver
 /// asked for: the real cost of the format choice.
-pub fn volume_memory(device: &Arc<Device>, format: vk::Format) -> Result<u64> {
+fn volume_memory(device: &Arc<Device>, format: vk::Format) -> Result<u64> {
     let image = Image::new(
         device,
         ImageDesc {
@@ -331,4 +318,91 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 04: the phantom, the 1D lookup, 3D slices, the X-ray, and the memory of volumes.
+
+    use super::*;
+    use glam::Vec3;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::vk;
+
+    #[test]
+    fn phantom_densities_at_known_points() {
+        let d = phantom_density;
+        assert!((d(Vec3::ZERO) - 0.2).abs() < 1e-6, "brain: 1 − 0.8");
+        assert!((d(Vec3::new(0.0, 0.9, 0.0)) - 1.0).abs() < 1e-6, "skull: inside the outer ellipsoid only");
+        assert!(d(Vec3::new(0.22, 0.0, 0.0)).abs() < 1e-6, "ventricle: 1 − 0.8 − 0.2");
+        assert!((d(Vec3::new(0.0, 0.35, -0.15)) - 0.3).abs() < 1e-6, "the large blob: 0.2 + 0.1");
+        assert_eq!(d(Vec3::new(0.0, 0.0, 0.95)), 0.0, "outside the head");
+        let v = phantom_volume(16);
+        assert_eq!(v.len(), 16 * 16 * 16);
+    }
+
+    /// Drawn 1:1, a `sampler1D` reproduces the 256-entry table exactly (pixel centres land on
+    /// texel centres, as lesson 01 showed for 2D).
+    #[test]
+    fn one_dimensional_lookup_is_exact() {
+        let device = lavapipe();
+        let scene = VolumeScene::new(&device, 16, 256).unwrap();
+        let strip = scene.colormap_strip().unwrap();
+        let table = colormap();
+        for x in 0..256 {
+            assert_eq!(strip.get_pixel(x, 100).0, table[x as usize * 4..x as usize * 4 + 4], "texel {x}");
+        }
+        assert_clean(&device);
+    }
+
+    /// A slice is a 3D lookup with one coordinate fixed: in the middle of the brain the axial
+    /// slice shows exactly colormap[51] (density 0.2 · 255 = 51, looked up at entry 51's centre),
+    /// in a ventricle colormap[0]. Exact: inside each region all voxels are equal, so trilinear
+    /// interpolation returns the stored code, and the 1D lookup hits a texel centre.
+    #[test]
+    fn slices_sample_the_volume() {
+        let device = lavapipe();
+        let scene = VolumeScene::new(&device, 64, 128).unwrap();
+        let axial = scene.slice(0, 0.5).unwrap();
+        let table = colormap();
+        let entry = |i: usize| [table[4 * i], table[4 * i + 1], table[4 * i + 2], 255];
+        let close = |a: [u8; 4], b: [u8; 4]| a == b;
+        // Pixel (64, 64) is the centre (x = 0, y = 0): brain.
+        assert!(close(axial.get_pixel(64, 64).0, entry(51)), "{:?} vs {:?}", axial.get_pixel(64, 64).0, entry(51));
+        // x = 0.22 → pixel 64 + 0.22·64 ≈ 78: the right ventricle.
+        assert!(close(axial.get_pixel(78, 64).0, entry(0)), "{:?}", axial.get_pixel(78, 64).0);
+        // Outside the head: density 0 from CLAMP_TO_BORDER and the empty corner.
+        assert!(close(axial.get_pixel(2, 2).0, entry(0)));
+        assert_clean(&device);
+    }
+
+    /// The slide's figure, from real allocations: 256³ RGBA8 is 64 MiB, R8 a quarter of it.
+    #[test]
+    fn volume_memory_matches_the_slide() {
+        let device = lavapipe();
+        let rgba = volume_memory(&device, vk::Format::R8G8B8A8_UNORM).unwrap();
+        let r8 = volume_memory(&device, vk::Format::R8_UNORM).unwrap();
+        assert!(rgba >= 256 * 256 * 256 * 4, "{rgba} bytes");
+        assert!(r8 >= 256 * 256 * 256 && r8 * 4 <= rgba + rgba / 20, "R8 {r8} vs RGBA8 {rgba}");
+        assert_clean(&device);
+    }
+
+    /// Smooth colormapped images: a mean FLIP of 0.01 absorbs other CPUs' rounding; a wrong
+    /// axis or a flipped slice moves the ellipses and scores above 0.05.
+    #[test]
+    fn screenshots() {
+        let device = lavapipe();
+        let scene = VolumeScene::new(&device, 64, 128).unwrap();
+        let t = Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) };
+        let slices: Vec<image::RgbaImage> = (0..3).map(|a| scene.slice(a, 0.5).unwrap()).collect();
+        check_screenshot(
+            "04_texture_dimensions_slices",
+            &parvo::lesson::grid(&slices.iter().collect::<Vec<_>>(), 3),
+            t,
+        );
+        check_screenshot("04_texture_dimensions_xray", &scene.xray(30.0, 128).unwrap(), t);
+        let strip = scene.colormap_strip().unwrap();
+        check_screenshot("04_texture_dimensions_1d", &image::imageops::crop_imm(&strip, 0, 0, 128, 32).to_image(), t);
+        assert_clean(&device);
+    }
 }

@@ -38,6 +38,17 @@ use parvo::vulkan::shaders;
 use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, OffscreenTarget};
 use parvo::{Result, Sampler, SamplerDesc};
 
+/// What the sampler does outside [0, 1] (`--address`).
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Address {
+    /// CLAMP_TO_EDGE: the edge texel continues outwards.
+    Clamp,
+    /// REPEAT: the texture tiles.
+    Repeat,
+    /// MIRRORED_REPEAT: every other tile is mirrored.
+    Mirror,
+}
+
 /// Lesson 05: magnification with nearest and linear filtering.
 #[derive(Parser, Debug)]
 #[command(about = "Lesson 05: magnification, nearest against linear")]
@@ -51,8 +62,8 @@ struct Args {
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(16..=4096))]
     size: u32,
     /// Address mode on both axes.
-    #[arg(long, default_value = "clamp", value_parser = ["clamp", "repeat", "mirror"])]
-    address: String,
+    #[arg(long, value_enum, default_value_t = Address::Clamp)]
+    address: Address,
 }
 
 /// The push constants of `sample_affine.frag`: `coord = origin + dx·x + dy·y`.
@@ -65,7 +76,7 @@ struct Push {
 }
 
 /// A small picture that shows blocks and blur well: a face on a checker.
-pub fn small_texture(n: u32) -> image::RgbaImage {
+fn small_texture(n: u32) -> image::RgbaImage {
     image::RgbaImage::from_fn(n, n, |x, y| {
         // Texel centre in [-1, 1].
         let p = |i: u32| (i as f32 + 0.5) / n as f32 * 2.0 - 1.0;
@@ -87,7 +98,7 @@ pub fn small_texture(n: u32) -> image::RgbaImage {
 
 /// Draws `texture` filling a `size`×`size` target through a sampler whose magnification
 /// filter is `filter`.
-pub fn render(
+fn render(
     device: &Arc<Device>,
     texture: &image::RgbaImage,
     filter: vk::Filter,
@@ -116,11 +127,7 @@ pub fn render(
             max_lod: 0.0,
         },
     )?;
-    let set = DescriptorSet::new(
-        device,
-        "lesson 05 set",
-        &[Binding::Texture { view: tex.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-    )?;
+    let set = DescriptorSet::new(device, "lesson 05 set", &[Binding::fragment_texture(&tex, &sampler)])?;
     let pipeline = GraphicsPipeline::new(
         device,
         &GraphicsDesc {
@@ -148,7 +155,7 @@ pub fn render(
 }
 
 /// Two images side by side with a 4-pixel dark gap.
-pub fn side_by_side(left: &image::RgbaImage, right: &image::RgbaImage) -> image::RgbaImage {
+fn side_by_side(left: &image::RgbaImage, right: &image::RgbaImage) -> image::RgbaImage {
     let (w, h) = left.dimensions();
     let mut out = image::RgbaImage::from_pixel(2 * w + 4, h, image::Rgba([32, 32, 32, 255]));
     image::imageops::overlay(&mut out, left, 0, 0);
@@ -158,10 +165,10 @@ pub fn side_by_side(left: &image::RgbaImage, right: &image::RgbaImage) -> image:
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let address = match args.address.as_str() {
-        "repeat" => vk::SamplerAddressMode::REPEAT,
-        "mirror" => vk::SamplerAddressMode::MIRRORED_REPEAT,
-        _ => vk::SamplerAddressMode::CLAMP_TO_EDGE,
+    let address = match args.address {
+        Address::Clamp => vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        Address::Repeat => vk::SamplerAddressMode::REPEAT,
+        Address::Mirror => vk::SamplerAddressMode::MIRRORED_REPEAT,
     };
     let tex = small_texture(args.texels);
     let nearest = render(&device, &tex, vk::Filter::NEAREST, address, args.size)?;
@@ -180,4 +187,76 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 05: the magnification screenshot, and the two filters' defining properties.
+
+    use super::*;
+    use parvo::measure::metrics::flip_mean;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::vk;
+
+    /// The lesson's image at its default size (16×16 texels on 256×256 pixels per half).
+    ///
+    /// Threshold: flat colours and smooth ramps, byte-identical run to run on one machine; a mean
+    /// FLIP of 0.01 allows other CPUs' "few levels in a few pixels". Swapping the two halves
+    /// (nearest where linear should be) scores far above it, checked below.
+    #[test]
+    fn screenshot() {
+        let device = lavapipe();
+        let tex = small_texture(16);
+        let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
+        let nearest = render(&device, &tex, vk::Filter::NEAREST, clamp, 256).unwrap();
+        let linear = render(&device, &tex, vk::Filter::LINEAR, clamp, 256).unwrap();
+        let img = side_by_side(&nearest, &linear);
+        let t = Thresholds { mean: 0.01, percentile: Some((0.999, 0.2)) };
+        check_screenshot("05_magnification", &img, t);
+        let swapped = side_by_side(&linear, &nearest);
+        let m = flip_mean(&img, &swapped);
+        assert!(m > 5.0 * t.mean, "swapped halves score only {m}");
+        assert_clean(&device);
+    }
+
+    /// Nearest makes blocks: inside a 16×16-pixel texel square every pixel is that texel.
+    /// Linear blurs: every pixel is the bilinear blend of the CPU reference sampler, within the
+    /// precision bounds of lavapipe's 8-bit weights plus one 8-bit rounding per lerp (two in
+    /// 2D; see `tests/sampling_reference.rs` for the derivation).
+    #[test]
+    fn blocks_against_blur() {
+        use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
+        use parvo::SamplerDesc;
+        let device = lavapipe();
+        let tex = small_texture(16);
+        let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
+        let nearest = render(&device, &tex, vk::Filter::NEAREST, clamp, 256).unwrap();
+        let linear = render(&device, &tex, vk::Filter::LINEAR, clamp, 256).unwrap();
+        for (x, y, p) in nearest.enumerate_pixels() {
+            assert_eq!(p, tex.get_pixel(x / 16, y / 16), "nearest at pixel ({x}, {y})");
+        }
+        let image = RefImage::from_unorm8(2, [16, 16, 1], &[tex.as_raw().clone()]);
+        let reference = ReferenceSampler::new(SamplerDesc::LINEAR.with_address(clamp));
+        let d = [1.0 / 256.0, 0.0, 0.0];
+        let e = [0.0, 1.0 / 256.0, 0.0];
+        let tolerance = 2.0 / 255.0 + 1e-5;
+        let mut worst: f64 = 0.0;
+        for (x, y, p) in linear.enumerate_pixels() {
+            let c = [(f64::from(x) + 0.5) / 256.0, (f64::from(y) + 0.5) / 256.0, 0.0];
+            let (lo, hi) = reference.bounds(&image, c, d, e, 8, 4);
+            for ch in 0..4 {
+                let v = f64::from(p[ch]) / 255.0;
+                worst = worst.max((lo[ch] - v).max(v - hi[ch]));
+            }
+        }
+        assert!(worst <= tolerance, "linear is {worst} outside the bilinear bounds");
+        // Blocks against blur in one number: nearest shows only the texture's own colours,
+        // linear adds the blends between them.
+        let colours =
+            |img: &image::RgbaImage| img.pixels().map(|p| p.0).collect::<std::collections::HashSet<_>>().len();
+        let own = colours(&tex);
+        assert_eq!(colours(&nearest), own);
+        assert!(colours(&linear) > 20 * own, "linear shows only {} colours", colours(&linear));
+        assert_clean(&device);
+    }
 }

@@ -126,7 +126,7 @@ pub const MODES: [(&str, SamplerDesc); 5] = {
 ///
 /// One bilinear sample per destination texel: exact for even sizes (the 2×2 box), but for
 /// odd sizes some source texels get no weight (see the tests and `docs/sampling.md`).
-pub fn record_blit_chain(device: &Device, cmd: vk::CommandBuffer, image: &Image) {
+pub fn record_blit_chain(device: &Device, cmd: vk::CommandBuffer, image: &Arc<Image>) {
     let levels = image.desc.mip_levels;
     let transfer = vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT;
     let shaders = vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER;
@@ -197,7 +197,7 @@ pub fn upload_with_blits(
     level0: &[u8],
     (width, height): (u32, u32),
     format: vk::Format,
-) -> Result<Image> {
+) -> Result<Arc<Image>> {
     mip_chain::check_blit_support(device, format)?;
     let desc = ImageDesc {
         mip_levels: mip_chain::level_count(width, height, 1),
@@ -219,7 +219,7 @@ pub fn upload_levels(
     levels: &[Vec<u8>],
     (width, height): (u32, u32),
     format: vk::Format,
-) -> Result<Image> {
+) -> Result<Arc<Image>> {
     let desc = ImageDesc {
         mip_levels: levels.len() as u32,
         ..ImageDesc::new_2d(name, width, height, format, vk::ImageUsageFlags::TRANSFER_SRC)
@@ -307,7 +307,7 @@ pub fn slide_chain(device: &Arc<Device>) -> Result<Vec<(u32, u32, Vec<u8>)>> {
 
 /// The plane's texture (256×256 sRGB) with its chain made by `mipgen` ("blit" or "exact"),
 /// optionally tinted per level (tinting needs the CPU chain, so it uses the exact filter).
-pub fn plane_texture_image(device: &Arc<Device>, mipgen: &str, tinted: bool) -> Result<Image> {
+pub fn plane_texture_image(device: &Arc<Device>, mipgen: &str, tinted: bool) -> Result<Arc<Image>> {
     let tex = plane_texture(256);
     let format = vk::Format::R8G8B8A8_SRGB;
     if mipgen == "blit" && !tinted {
@@ -321,7 +321,7 @@ pub fn plane_texture_image(device: &Arc<Device>, mipgen: &str, tinted: bool) -> 
 /// Draws the plane with `sampler` (REPEAT is set here: the texture tiles the plane).
 pub fn render_plane(
     device: &Arc<Device>,
-    texture: &Image,
+    texture: &Arc<Image>,
     sampler: SamplerDesc,
     size: (u32, u32),
 ) -> Result<image::RgbaImage> {
@@ -331,7 +331,7 @@ pub fn render_plane(
 /// [`render_plane`] from any camera.
 pub fn render_plane_from(
     device: &Arc<Device>,
-    texture: &Image,
+    texture: &Arc<Image>,
     sampler: SamplerDesc,
     size: (u32, u32),
     camera: PlaneCamera,
@@ -348,7 +348,7 @@ pub fn render_plane_from(
 /// (the slide's flicker); with mipmaps they change about as little as the camera moved.
 pub fn flicker(
     device: &Arc<Device>,
-    texture: &Image,
+    texture: &Arc<Image>,
     sampler: SamplerDesc,
     size: (u32, u32),
     step: f32,

@@ -45,7 +45,8 @@ use std::sync::Arc;
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
 use parvo::measure::metrics::flip_mean;
-use parvo::scenes::plane::{median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::measure::stats::median;
+use parvo::scenes::plane::{plane_texture, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, FilterMode, MipChain};
 use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
 
@@ -97,7 +98,7 @@ pub fn hardware_anisotropic(level: u32, lod_bias: f32) -> SamplerDesc {
 }
 
 /// The plane texture (256×256 sRGB) with the exact mip chain, made in linear light.
-pub fn plane_texture_image(device: &Arc<Device>) -> Result<Image> {
+pub fn plane_texture_image(device: &Arc<Device>) -> Result<Arc<Image>> {
     let tex = plane_texture(256);
     let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
     let levels = chain.to_bytes();
@@ -131,7 +132,7 @@ pub fn render_all(
     let scene = PlaneScene::new(device, &texture, size, PlaneCamera::CLASSIC)?;
     let tri = Sampler::new(device, "trilinear", trilinear(lod_bias))?;
     let mut out = Vec::new();
-    let mut draw = |name: String, sampler: &Sampler, shading: Shading| -> Result<()> {
+    let mut draw = |name: String, sampler: &Arc<Sampler>, shading: Shading| -> Result<()> {
         let (image, times) = scene.render_timed(sampler, shading, 1, frames)?;
         out.push(Rendered { name, image, gpu_ms: median(&times) });
         Ok(())

@@ -116,8 +116,7 @@ pub struct Magnifier {
     pipelines: Vec<GraphicsPipeline>,
     nearest: DescriptorSet,
     linear: DescriptorSet,
-    _samplers: [Sampler; 2],
-    texture: Image,
+    texture: Arc<Image>,
     device: Arc<Device>,
 }
 
@@ -126,12 +125,9 @@ impl Magnifier {
     pub fn new(device: &Arc<Device>, tex: &image::RgbaImage, (width, height): (u32, u32)) -> Result<Self> {
         // UNORM: filtering happens on the stored values, so the CPU reference can use them too.
         let texture = texture::upload_rgba8(device, "bicubic test card", tex, vk::Format::R8G8B8A8_UNORM)?;
-        let frag = vk::ShaderStageFlags::FRAGMENT;
         let nearest_s = Sampler::new(device, "nearest", SamplerDesc::NEAREST)?;
         let linear_s = Sampler::new(device, "linear", SamplerDesc::LINEAR)?;
-        let set = |name, s: &Sampler| {
-            DescriptorSet::new(device, name, &[Binding::Texture { view: texture.view, sampler: s.raw, stages: frag }])
-        };
+        let set = |name, s: &Arc<Sampler>| DescriptorSet::new(device, name, &[Binding::fragment_texture(&texture, s)]);
         let nearest = set("nearest set", &nearest_s)?;
         let linear = set("linear set", &linear_s)?;
         // A float target: the accuracy comparison must not be hidden by 8-bit rounding.
@@ -150,15 +146,7 @@ impl Magnifier {
                 )
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(Magnifier {
-            target,
-            pipelines,
-            nearest,
-            linear,
-            _samplers: [nearest_s, linear_s],
-            texture,
-            device: device.clone(),
-        })
+        Ok(Magnifier { target, pipelines, nearest, linear, texture, device: device.clone() })
     }
 
     /// Draws the whole texture over the whole target with `method`, `repeats` times in one

@@ -35,7 +35,7 @@ use clap::Parser;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
 use parvo::vulkan::commands::draw;
 use parvo::vulkan::shaders;
-use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, ImageView};
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, ImageView};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 09: texture combine modes and component swizzles.
@@ -57,7 +57,7 @@ struct Args {
 
 /// The combinations the slide lists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Combine {
+enum Combine {
     /// Ct.
     Replace,
     /// Cf · Ct.
@@ -97,7 +97,7 @@ impl Combine {
 }
 
 /// What each texture stores: RGBA colour with an alpha pattern; its luminance; its alpha.
-pub struct TextureSet {
+struct TextureSet {
     /// 64×64 RGBA: colour stripes, alpha falling off in rings.
     pub rgba: image::RgbaImage,
     /// The same picture's luma (Rec. 709 weights on the stored, gamma-encoded bytes: Y′, not
@@ -126,8 +126,9 @@ impl TextureSet {
         TextureSet { rgba, luminance, alpha }
     }
 
-    /// The texture `mode` reads, after its swizzle, as floats in [0, 1].
-    pub fn texel(&self, mode: Combine, x: u32, y: u32) -> [f32; 4] {
+    /// The texture `mode` reads, after its swizzle, as floats in [0, 1] (the tests' CPU side).
+    #[cfg(test)]
+    fn texel(&self, mode: Combine, x: u32, y: u32) -> [f32; 4] {
         let i = (y * 64 + x) as usize;
         let n = |b: u8| f32::from(b) / 255.0;
         let p = self.rgba.get_pixel(x, y);
@@ -148,8 +149,9 @@ impl Default for TextureSet {
     }
 }
 
-/// The combine formula on the CPU (what the shader computes after lighting).
-pub fn combine(mode: Combine, lit: [f32; 4], constant: [f32; 4], t: [f32; 4]) -> [f32; 4] {
+/// The combine formula on the CPU (what the shader computes after lighting), for the tests.
+#[cfg(test)]
+fn combine(mode: Combine, lit: [f32; 4], constant: [f32; 4], t: [f32; 4]) -> [f32; 4] {
     match mode.shader_mode() {
         0 => t,
         1 => [lit[0] * t[0], lit[1] * t[1], lit[2] * t[2], lit[3] * t[3]],
@@ -163,7 +165,7 @@ pub fn combine(mode: Combine, lit: [f32; 4], constant: [f32; 4], t: [f32; 4]) ->
 /// Push constants of `combine.frag`.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct Push {
+struct Push {
     /// Material colour.
     pub material: [f32; 4],
     /// Constant colour of the blend mode.
@@ -191,14 +193,11 @@ impl Push {
 }
 
 /// Textures, views (with their swizzles), one descriptor set per mode, and the pipeline.
-pub struct CombineScene {
+struct CombineScene {
     // Drop order: target, pipeline and sets first, then the views, then sampler and images.
     target: OffscreenTarget,
     pipeline: GraphicsPipeline,
     sets: Vec<DescriptorSet>,
-    _views: Vec<ImageView>,
-    _sampler: Sampler,
-    _images: [Image; 4],
     device: Arc<Device>,
 }
 
@@ -233,7 +232,6 @@ impl CombineScene {
         // NEAREST: panels in tests are drawn 1:1 and compared texel by texel.
         let sampler = Sampler::new(device, "combine", SamplerDesc::NEAREST)?;
         let swizzle = |r, g, b, a| vk::ComponentMapping { r, g, b, a };
-        let mut views = Vec::new();
         let mut sets = Vec::new();
         for mode in Combine::ALL {
             let (image, mapping) = match mode {
@@ -243,14 +241,14 @@ impl CombineScene {
                 Combine::AlphaOnly => (&alpha, swizzle(S::ONE, S::ONE, S::ONE, S::R)),
                 Combine::LuminanceAlpha => (&lum_alpha, swizzle(S::R, S::R, S::R, S::G)),
             };
-            let view = ImageView::new(device, image, vk::ImageViewType::TYPE_2D, mapping, &format!("{mode:?} view"))?;
+            // The view holds its image, and the set holds the view and the sampler.
+            let view = ImageView::new(image, vk::ImageViewType::TYPE_2D, mapping, &format!("{mode:?} view"))?;
             let stages = vk::ShaderStageFlags::FRAGMENT;
             sets.push(DescriptorSet::new(
                 device,
                 &format!("{mode:?}"),
-                &[Binding::Texture { view: view.raw, sampler: sampler.raw, stages }],
+                &[Binding::TextureView { view, sampler: sampler.clone(), stages }],
             )?);
-            views.push(view);
         }
         let pipeline = GraphicsPipeline::new(
             device,
@@ -261,15 +259,7 @@ impl CombineScene {
             },
         )?;
         let target = OffscreenTarget::new(device, "combine target", size, size, unorm, false)?;
-        Ok(CombineScene {
-            target,
-            pipeline,
-            sets,
-            _views: views,
-            _sampler: sampler,
-            _images: [rgba, lum, alpha, lum_alpha],
-            device: device.clone(),
-        })
+        Ok(CombineScene { target, pipeline, sets, device: device.clone() })
     }
 
     /// Draws one mode; the result's alpha is the combined alpha (0 outside the sphere).
@@ -287,7 +277,7 @@ impl CombineScene {
 }
 
 /// Composites an image with alpha over a grey checkerboard, so transparency shows in a PNG.
-pub fn over_checkerboard(img: &image::RgbaImage) -> image::RgbaImage {
+fn over_checkerboard(img: &image::RgbaImage) -> image::RgbaImage {
     image::RgbaImage::from_fn(img.width(), img.height(), |x, y| {
         let p = img.get_pixel(x, y);
         let bg = if (x / 16 + y / 16) % 2 == 0 { 90.0 } else { 150.0 };
@@ -298,7 +288,7 @@ pub fn over_checkerboard(img: &image::RgbaImage) -> image::RgbaImage {
 }
 
 /// The lesson's picture: every mode on the lit sphere.
-pub fn picture(device: &Arc<Device>, material: [f32; 3], light: [f32; 3], size: u32) -> Result<image::RgbaImage> {
+fn picture(device: &Arc<Device>, material: [f32; 3], light: [f32; 3], size: u32) -> Result<image::RgbaImage> {
     let scene = CombineScene::new(device, &TextureSet::new(), size)?;
     let material = [material[0], material[1], material[2], 1.0];
     let panels: Vec<image::RgbaImage> = Combine::ALL
@@ -319,4 +309,96 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 09: every combine mode and every swizzle against the same formula on the CPU.
+
+    use super::*;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+
+    /// Largest 8-bit difference between the GPU image and the CPU formula applied to `expect_mode`.
+    fn max_error(scene: &CombineScene, textures: &TextureSet, mode: Combine, expect_mode: Combine) -> u8 {
+        let material = [0.8, 0.5, 0.3, 0.75];
+        let push = Push::new(mode, material, [0.0, 0.0, 1.0], true);
+        let img = scene.draw(mode, &push).unwrap();
+        let mut worst = 0u8;
+        for (x, y, p) in img.enumerate_pixels() {
+            let expected = combine(expect_mode, material, push.constant, textures.texel(expect_mode, x, y));
+            for c in 0..4 {
+                let e = (expected[c].clamp(0.0, 1.0) * 255.0).round() as u8;
+                worst = worst.max(e.abs_diff(p[c]));
+            }
+        }
+        worst
+    }
+
+    /// With lighting off (Cf = the material colour) and the 64×64 texture drawn 1:1 with
+    /// NEAREST, each pixel is the formula applied to one texel: within 1 LSB (float rounding of
+    /// the UNORM conversion), for all seven modes and their swizzles.
+    #[test]
+    fn every_mode_matches_the_cpu_formula() {
+        let device = lavapipe();
+        let textures = TextureSet::new();
+        let scene = CombineScene::new(&device, &textures, 64).unwrap();
+        for mode in Combine::ALL {
+            let e = max_error(&scene, &textures, mode, mode);
+            assert!(e <= 1, "{mode:?}: {e} LSB from the CPU formula");
+        }
+        // Not blind: the luminance view checked against the RGB-only formula is far off, and so
+        // is alpha-only against luminance+alpha.
+        assert!(max_error(&scene, &textures, Combine::Luminance, Combine::RgbOnly) > 50);
+        assert!(max_error(&scene, &textures, Combine::AlphaOnly, Combine::LuminanceAlpha) > 50);
+        assert_clean(&device);
+    }
+
+    /// Flat-coloured rings on a smoothly lit sphere: 0.01 mean FLIP absorbs other CPUs' rounding;
+    /// a wrong swizzle changes a whole panel's colours and scores above 0.05.
+    #[test]
+    fn screenshot() {
+        let device = lavapipe();
+        let img = picture(&device, [0.9, 0.85, 0.7], [-0.5, 0.6, 0.6], 128).unwrap();
+        check_screenshot("09_texture_material", &img, Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) });
+        assert_clean(&device);
+    }
+
+    /// The lit path too: inside the sphere each pixel is the formula applied to the texel and to
+    /// the material lit by ambient 0.15 + 0.85·max(n·l, 0) with n = (x, y, √(1 − x² − y²));
+    /// outside it the shader writes transparent black. Within 1 LSB for every mode.
+    #[test]
+    fn lit_sphere_matches_the_cpu_lighting() {
+        let device = lavapipe();
+        let textures = TextureSet::new();
+        let scene = CombineScene::new(&device, &textures, 64).unwrap();
+        let material = [0.9, 0.85, 0.7, 1.0];
+        let light = glam::Vec3::new(-0.5, 0.6, 0.6);
+        let l = light.normalize();
+        for mode in Combine::ALL {
+            let push = Push::new(mode, material, light.to_array(), false);
+            let img = scene.draw(mode, &push).unwrap();
+            let mut worst = 0u8;
+            for (x, y, p) in img.enumerate_pixels() {
+                let (px, py) = ((x as f32 + 0.5) / 64.0 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / 64.0 * 2.0);
+                let r2 = px * px + py * py;
+                // Pixels right at the rim may fall either side of r² = 1 in float: skip a thin band.
+                if (r2 - 1.0).abs() < 0.05 {
+                    continue;
+                }
+                let expected = if r2 > 1.0 {
+                    [0.0; 4]
+                } else {
+                    let n = glam::Vec3::new(px, py, (1.0 - r2).sqrt());
+                    let shade = 0.15 + 0.85 * n.dot(l).max(0.0);
+                    let lit = [material[0] * shade, material[1] * shade, material[2] * shade, material[3]];
+                    combine(mode, lit, push.constant, textures.texel(mode, x, y))
+                };
+                for c in 0..4 {
+                    worst = worst.max(((expected[c].clamp(0.0, 1.0) * 255.0).round() as u8).abs_diff(p[c]));
+                }
+            }
+            assert!(worst <= 1, "{mode:?}: lit sphere {worst} LSB from the CPU");
+        }
+        assert_clean(&device);
+    }
 }

@@ -37,7 +37,8 @@ use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
 use parvo::measure::metrics::{flip_mean, psnr_db};
 use parvo::measure::plot::{self, PlotSpec, Series};
-use parvo::scenes::plane::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::measure::stats::median;
+use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, area_reference, FilterMode, MipChain};
 use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
 
@@ -133,7 +134,7 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
     save_png(&dir.join("ground_truth.png"), &truth)?;
     let all = configs();
-    let samplers: Vec<Sampler> = all
+    let samplers: Vec<Arc<Sampler>> = all
         .iter()
         .map(|c| Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT)))
         .collect::<Result<_>>()?;

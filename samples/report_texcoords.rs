@@ -19,7 +19,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use parvo::lesson::{self, create_parent, CommonArgs};
 use parvo::measure::plot::{write_png, PlotSpec, Series};
-use parvo::scenes::plane::median;
+use parvo::measure::stats::median;
 use parvo::{Device, DeviceConfig, Error, Result, Validation};
 
 #[allow(dead_code)]

@@ -202,15 +202,15 @@ pub struct EarthTextures {
     /// CPU milliseconds spent building the three mip chains (not counting file decoding).
     pub mip_ms: f64,
     /// The normal map on the GPU (`R8G8B8A8_UNORM`, full mip chain).
-    pub normal_map_image: Image,
+    pub normal_map_image: Arc<Image>,
     /// The Blue Marble colour (`R8G8B8A8_SRGB`, full mip chain).
-    pub colour: Image,
+    pub colour: Arc<Image>,
     /// The water mask, 1 on the oceans (`R8G8B8A8_UNORM`, full mip chain).
-    pub water: Image,
+    pub water: Arc<Image>,
     /// Trilinear: what the stage images use.
-    trilinear: Sampler,
+    trilinear: Arc<Sampler>,
     /// Bilinear on level 0 only: what the accuracy measurement (and `--no-mipmaps`) uses.
-    level0: Sampler,
+    level0: Arc<Sampler>,
 }
 
 /// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
@@ -371,19 +371,17 @@ pub fn render_earth_sphere(
 ) -> Result<(OffscreenTarget, Vec<f64>)> {
     let (vert, frag, layout) = shaders_for(frame, output);
     let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
-    let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, textures.normal_map_image.view);
-    let (format, globals, views) = match output {
+    let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, &textures.normal_map_image);
+    let (format, globals, images) = match output {
         Output::Relief => (srgb, Globals::new(opts, 0.8, 0.02), vec![normals]),
-        Output::Earth => {
-            (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, textures.colour.view, textures.water.view])
-        }
+        Output::Earth => (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
         Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
     };
     let name = format!("earth {output:?} {}", frame.name());
     // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
     // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
     let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
-    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &views, Some(sampler), &globals, format)?;
+    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &images, Some(sampler), &globals, format)?;
     let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
     let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
     Ok((target, times))

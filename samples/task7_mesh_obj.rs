@@ -203,7 +203,8 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
         light_direction: Vec3::new(-0.45, 0.75, 0.5).normalize().extend(0.0).to_array(),
         light_color: Vec4::new(1.0, 0.97, 0.92, 0.18).to_array(),
     };
-    let frame_buffer = Buffer::with_data(device, "task 7 frame", vk::BufferUsageFlags::UNIFORM_BUFFER, &[frame])?;
+    let frame_buffer =
+        Arc::new(Buffer::with_data(device, "task 7 frame", vk::BufferUsageFlags::UNIFORM_BUFFER, &[frame])?);
     // Repeat addressing: texture coordinates outside 0..1 tile (slides, Part 1, topic 5);
     // trilinear filtering, because tiled bricks are minified several times.
     let sampler = Sampler::new(
@@ -214,7 +215,7 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
     let white = upload_srgb_with_mips(device, "white", &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))?;
 
     // Textures, loaded once per file (the house's walls and chimney share one).
-    let mut textures: Vec<(PathBuf, Image)> = Vec::new();
+    let mut textures: Vec<(PathBuf, Arc<Image>)> = Vec::new();
     let mut gpu = Vec::new();
     for mesh in meshes {
         let mut materials = Vec::new();
@@ -222,25 +223,25 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
         for m in mesh.materials().iter().map(Some).chain([None]) {
             let tex = m.and_then(|m| m.diffuse_texture.as_ref());
             let textured = tex.is_some() && mesh.uvs().is_some();
-            let view = match tex.filter(|_| textured) {
+            let image = match tex.filter(|_| textured) {
                 Some(t) => {
                     if !textures.iter().any(|(p, _)| *p == t.path) {
                         let image = load_srgb_texture_with_mips(device, &t.path)?;
                         textures.push((t.path.clone(), image));
                     }
-                    textures.iter().find(|(p, _)| *p == t.path).map_or(white.view, |(_, i)| i.view)
+                    textures.iter().find(|(p, _)| *p == t.path).map_or(&white, |(_, i)| i)
                 }
-                None => white.view,
+                None => &white,
             };
             let set = DescriptorSet::new(
                 device,
                 "task 7 material",
                 &[
                     Binding::Uniform {
-                        buffer: frame_buffer.raw,
+                        buffer: frame_buffer.clone(),
                         stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                     },
-                    Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT },
+                    Binding::fragment_texture(image, &sampler),
                 ],
             )?;
             let default_kd = if textured { [1.0; 3] } else { [0.8; 3] };
@@ -264,14 +265,14 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
     let target = OffscreenTarget::new(device, "task 7", width, height, vk::Format::R8G8B8A8_SRGB, true)?;
     let mut pipelines: Vec<(bool, GraphicsPipeline)> = Vec::new();
     for (mesh, materials) in &gpu {
-        if pipelines.iter().any(|(uv, _)| *uv == mesh.has_uvs) {
+        if pipelines.iter().any(|(uv, _)| *uv == mesh.has_uvs()) {
             continue;
         }
         let Some(first) = materials.first() else { continue };
-        let bindings = mesh.vertex_bindings();
-        let attributes = mesh.vertex_attributes();
+        let bindings = mesh.layout.bindings();
+        let attributes = mesh.layout.descriptions();
         let set_layouts = [first.set.layout];
-        let vert = if mesh.has_uvs { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
+        let vert = if mesh.has_uvs() { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
         let desc = GraphicsDesc {
             vertex_bindings: &bindings,
             vertex_attributes: &attributes,
@@ -284,14 +285,14 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
             cull_mode: vk::CullModeFlags::NONE,
             ..GraphicsDesc::new("task 7 mesh", vert, shaders::MESH_FRAG, vk::Format::R8G8B8A8_SRGB)
         };
-        pipelines.push((mesh.has_uvs, GraphicsPipeline::new(device, &desc)?));
+        pipelines.push((mesh.has_uvs(), GraphicsPipeline::new(device, &desc)?));
     }
 
     let yaws = |i: usize| if n == 3 { [-30.0, 200.0, -32.0][i] } else { -30.0 };
     let models: Vec<Mat4> = meshes.iter().enumerate().map(|(i, m)| model_matrix(m, i, n, yaws(i))).collect();
     target.render("task 7 meshes", [0.55, 0.62, 0.7, 1.0], |cmd| {
         for (i, (mesh, materials)) in gpu.iter().enumerate() {
-            let Some((_, pipeline)) = pipelines.iter().find(|(uv, _)| *uv == mesh.has_uvs) else { continue };
+            let Some((_, pipeline)) = pipelines.iter().find(|(uv, _)| *uv == mesh.has_uvs()) else { continue };
             mesh.bind(device, cmd);
             for part in &mesh.parts {
                 let m = &materials[part.material.unwrap_or(materials.len() - 1)];

@@ -56,7 +56,7 @@ fn noise(count: u32, seed: u32) -> Vec<u8> {
 
 /// A texture of `dims` dimensions with an exact mip chain, on the GPU and for the reference.
 struct TestTexture {
-    image: Image,
+    image: Arc<Image>,
     reference: RefImage,
     dims: usize,
 }
@@ -115,12 +115,7 @@ fn render_case(
     case: &Case,
 ) -> Vec<f32> {
     let sampler = Sampler::new(device, case.name, case.desc).unwrap();
-    let set = DescriptorSet::new(
-        device,
-        case.name,
-        &[Binding::Texture { view: tex.image.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-    )
-    .unwrap();
+    let set = DescriptorSet::new(device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
     let v4 = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
     let push = Push { origin: v4(case.origin), dx: v4(case.dx), dy: v4(case.dy) };
     target
@@ -169,7 +164,7 @@ fn pipeline_for(
     device: &Arc<Device>,
     tex: &TestTexture,
     target: &OffscreenTarget,
-) -> (GraphicsPipeline, Sampler, DescriptorSet) {
+) -> (GraphicsPipeline, Arc<Sampler>, DescriptorSet) {
     let frag =
         [shaders::SAMPLE_AFFINE_FRAG_D1, shaders::SAMPLE_AFFINE_FRAG_D2, shaders::SAMPLE_AFFINE_FRAG_D3][tex.dims - 1];
     pipeline_with(device, tex, target, frag)
@@ -180,14 +175,9 @@ fn pipeline_with(
     tex: &TestTexture,
     target: &OffscreenTarget,
     frag: &[u32],
-) -> (GraphicsPipeline, Sampler, DescriptorSet) {
+) -> (GraphicsPipeline, Arc<Sampler>, DescriptorSet) {
     let sampler = Sampler::new(device, "layout", SamplerDesc::NEAREST).unwrap();
-    let set = DescriptorSet::new(
-        device,
-        "layout",
-        &[Binding::Texture { view: tex.image.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-    )
-    .unwrap();
+    let set = DescriptorSet::new(device, "layout", &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
     let pipeline = GraphicsPipeline::new(
         device,
         &GraphicsDesc {
@@ -386,16 +376,8 @@ fn shader_anisotropy_matches_the_anisotropic_reference() {
         let gpu = {
             // origin.w carries the maximum anisotropy to the shader.
             let sampler = Sampler::new(&device, case.name, case.desc).unwrap();
-            let set = DescriptorSet::new(
-                &device,
-                case.name,
-                &[Binding::Texture {
-                    view: tex.image.view,
-                    sampler: sampler.raw,
-                    stages: vk::ShaderStageFlags::FRAGMENT,
-                }],
-            )
-            .unwrap();
+            let set =
+                DescriptorSet::new(&device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
             let push = Push {
                 origin: [case.origin[0], case.origin[1], 0.0, max as f32],
                 dx: [dx[0], dx[1], 0.0, 0.0],

@@ -152,23 +152,26 @@ fn compiled_glsl_matches_the_rust_reference() {
     let texture = parvo::texture::upload_rgba8(&device, "test normal map", &img, vk::Format::R8G8B8A8_UNORM).unwrap();
     let sampler = Sampler::new(&device, "nearest", SamplerDesc::NEAREST).unwrap();
 
-    let inputs = Buffer::with_data(&device, "frame cases", vk::BufferUsageFlags::STORAGE_BUFFER, &cases).unwrap();
-    let outputs = Buffer::new(
-        &device,
-        "frame results",
-        u64::from(count) * 6 * 16,
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        parvo::MemoryLocation::GpuToCpu,
-    )
-    .unwrap();
+    let inputs =
+        Arc::new(Buffer::with_data(&device, "frame cases", vk::BufferUsageFlags::STORAGE_BUFFER, &cases).unwrap());
+    let outputs = Arc::new(
+        Buffer::new(
+            &device,
+            "frame results",
+            u64::from(count) * 6 * 16,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            parvo::MemoryLocation::GpuToCpu,
+        )
+        .unwrap(),
+    );
     let stages = vk::ShaderStageFlags::COMPUTE;
     let set = DescriptorSet::new(
         &device,
         "frame test",
         &[
-            Binding::Storage { buffer: inputs.raw, stages },
-            Binding::Storage { buffer: outputs.raw, stages },
-            Binding::Texture { view: texture.view, sampler: sampler.raw, stages },
+            Binding::Storage { buffer: inputs.clone(), stages },
+            Binding::Storage { buffer: outputs.clone(), stages },
+            Binding::Texture { image: texture.clone(), sampler: sampler.clone(), stages },
         ],
     )
     .unwrap();

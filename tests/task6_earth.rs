@@ -146,7 +146,7 @@ fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
 /// built from the interpolated normal can be rotated on this mesh.
 fn normal_uv_mismatch_deg(segments: u32) -> f64 {
     let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL_UV).unwrap();
-    let f = mesh.layout.floats();
+    let f = mesh.layout.floats() as usize;
     let v = |i: u32| {
         let s = &mesh.vertices[i as usize * f..];
         (DVec3::new(s[0].into(), s[1].into(), s[2].into()), glam::DVec2::new(s[6].into(), s[7].into()))

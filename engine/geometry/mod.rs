@@ -5,3 +5,4 @@ pub mod camera;
 pub mod icosphere;
 pub mod sphere;
 pub mod uv_projection;
+pub mod vertex;

@@ -18,65 +18,15 @@
 //! triangles would cost time and change nothing visible.
 //!
 //! **Vertex layout.** A [`VertexLayout`] holds only the attributes the shader reads: position
-//! and normal always, texture coordinates only to sample textures, and a MikkTSpace tangent
-//! ([`SphereMesh::generate_mikktspace_tangents`]) only for the variant that uses it.
+//! and normal always (in that order), texture coordinates only to sample textures, and a
+//! MikkTSpace tangent ([`SphereMesh::generate_mikktspace_tangents`]) only for the variant that
+//! uses it. A sphere takes any of the layouts made of those four attributes in that order.
 
-use ash::vk;
 use glam::{DVec2, DVec3, Vec2, Vec3, Vec4};
 
 use crate::error::{Error, Result};
-
-/// Which attributes each vertex carries, in this order: position (location 0, vec3), normal
-/// (location 1, vec3), then texture coordinates (location 2, vec2) and tangent (location 3,
-/// vec4: xyz and the bitangent's sign in w) if present.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct VertexLayout {
-    /// Texture coordinates (u, v).
-    pub uv: bool,
-    /// A per-vertex tangent (needs `uv`).
-    pub tangent: bool,
-}
-
-impl VertexLayout {
-    /// Position and normal only: lighting without textures.
-    pub const POSITION_NORMAL: VertexLayout = VertexLayout { uv: false, tangent: false };
-    /// Position, normal and texture coordinates.
-    pub const POSITION_NORMAL_UV: VertexLayout = VertexLayout { uv: true, tangent: false };
-    /// Position, normal, texture coordinates and a MikkTSpace tangent.
-    pub const POSITION_NORMAL_UV_TANGENT: VertexLayout = VertexLayout { uv: true, tangent: true };
-
-    /// Floats per vertex.
-    pub fn floats(&self) -> usize {
-        6 + if self.uv { 2 } else { 0 } + if self.tangent { 4 } else { 0 }
-    }
-
-    /// The one vertex buffer binding (binding 0, per vertex).
-    pub fn bindings(&self) -> [vk::VertexInputBindingDescription; 1] {
-        [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: (self.floats() * 4) as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }]
-    }
-
-    /// The attribute descriptions, one per attribute present.
-    pub fn attributes(&self) -> Vec<vk::VertexInputAttributeDescription> {
-        let attr = |location: u32, format: vk::Format, floats: u32| vk::VertexInputAttributeDescription {
-            location,
-            binding: 0,
-            format,
-            offset: floats * 4,
-        };
-        let mut v = vec![attr(0, vk::Format::R32G32B32_SFLOAT, 0), attr(1, vk::Format::R32G32B32_SFLOAT, 3)];
-        if self.uv {
-            v.push(attr(2, vk::Format::R32G32_SFLOAT, 6));
-        }
-        if self.tangent {
-            v.push(attr(3, vk::Format::R32G32B32A32_SFLOAT, 8));
-        }
-        v
-    }
-}
+use crate::geometry::vertex::Attribute;
+pub use crate::geometry::vertex::VertexLayout;
 
 /// The point of the unit sphere at latitude `lat` and longitude `lon` (radians).
 pub fn lat_lon_to_dir(lat: f64, lon: f64) -> DVec3 {
@@ -140,8 +90,14 @@ impl SphereMesh {
         if segments < 4 || segments % 2 != 0 || segments > 8192 {
             return Err(Error::invalid("sphere segments", format!("{segments}: must be even, 4 to 8192")));
         }
-        if layout.tangent && !layout.uv {
-            return Err(Error::invalid("sphere vertex layout", "a tangent needs texture coordinates"));
+        let (uv, tangent) = (layout.has(Attribute::Uv), layout.has(Attribute::Tangent));
+        let known =
+            [VertexLayout::POSITION_NORMAL, VertexLayout::POSITION_NORMAL_UV, VertexLayout::POSITION_NORMAL_UV_TANGENT];
+        if !known.contains(&layout) {
+            return Err(Error::invalid(
+                "sphere vertex layout",
+                format!("{:?}: a sphere has position, normal, then optionally uv, then optionally a tangent (which needs uv)", layout.attributes()),
+            ));
         }
         let rings = segments / 2;
         let columns = segments + 1; // the seam column is duplicated
@@ -167,15 +123,15 @@ impl SphereMesh {
             }
         }
         let mut mesh = SphereMesh { segments, rings, layout, vertices: Vec::new(), indices };
-        let tangents = if layout.tangent { mesh.generate_mikktspace_tangents(&positions, &uvs)? } else { Vec::new() };
-        mesh.vertices.reserve(positions.len() * layout.floats());
+        let tangents = if tangent { mesh.generate_mikktspace_tangents(&positions, &uvs)? } else { Vec::new() };
+        mesh.vertices.reserve(positions.len() * layout.floats() as usize);
         for (i, p) in positions.iter().enumerate() {
             mesh.vertices.extend(p.to_array()); // position
             mesh.vertices.extend(p.to_array()); // normal = position on a unit sphere
-            if layout.uv {
+            if uv {
                 mesh.vertices.extend(uvs[i].to_array());
             }
-            if layout.tangent {
+            if tangent {
                 mesh.vertices.extend(tangents[i].to_array());
             }
         }
@@ -189,7 +145,7 @@ impl SphereMesh {
 
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
-        self.vertices.len() / self.layout.floats()
+        self.vertices.len() / self.layout.floats() as usize
     }
 
     /// Per-vertex tangents from MikkTSpace (the `bevy_mikktspace` crate, a byte-exact port of
@@ -275,7 +231,7 @@ impl SphereMesh {
     /// texture coordinates. Only the quads around the sphere hit are tested, which is where
     /// the mesh hit must be (the mesh lies within [`max_depth`] of the sphere).
     pub fn ray_hit(&self, origin: DVec3, dir: DVec3) -> Option<(DVec3, DVec2)> {
-        let f = self.layout.floats();
+        let f = self.layout.floats() as usize;
         let vertex = |i: u32| {
             let v = &self.vertices[i as usize * f..];
             (
@@ -388,7 +344,7 @@ mod tests {
     fn vertices_lie_on_the_sphere_with_outward_ccw_triangles() {
         let mesh = SphereMesh::new(16, VertexLayout::POSITION_NORMAL_UV).unwrap();
         assert_eq!(mesh.triangle_count(), 16 * (2 * 8 - 2));
-        let f = mesh.layout.floats();
+        let f = mesh.layout.floats() as usize;
         let pos = |i: u32| Vec3::from_slice(&mesh.vertices[i as usize * f..]);
         for t in mesh.indices.chunks(3) {
             let (a, b, c) = (pos(t[0]), pos(t[1]), pos(t[2]));
@@ -427,7 +383,7 @@ mod tests {
         }
         // The bound is honest: sample the mesh's surface and find nothing deeper.
         let mesh = SphereMesh::new(12, VertexLayout::POSITION_NORMAL).unwrap();
-        let f = mesh.layout.floats();
+        let f = mesh.layout.floats() as usize;
         let pos = |i: u32| Vec3::from_slice(&mesh.vertices[i as usize * f..]).as_dvec3();
         let mut deepest = 0.0f64;
         for t in mesh.indices.chunks(3) {
@@ -445,7 +401,7 @@ mod tests {
     #[test]
     fn mikktspace_tangents_point_east_with_a_north_bitangent() {
         let mesh = SphereMesh::new(32, VertexLayout::POSITION_NORMAL_UV_TANGENT).unwrap();
-        let f = mesh.layout.floats();
+        let f = mesh.layout.floats() as usize;
         let mut used = vec![false; mesh.vertex_count()];
         mesh.indices.iter().for_each(|&i| used[i as usize] = true);
         for (i, v) in mesh.vertices.chunks(f).enumerate() {
@@ -462,12 +418,17 @@ mod tests {
 
     #[test]
     fn layouts_hold_only_what_they_name() {
-        assert_eq!(VertexLayout::POSITION_NORMAL.attributes().len(), 2);
-        assert_eq!(VertexLayout::POSITION_NORMAL_UV.attributes().len(), 3);
-        assert_eq!(VertexLayout::POSITION_NORMAL_UV_TANGENT.attributes().len(), 4);
-        assert_eq!(VertexLayout::POSITION_NORMAL_UV_TANGENT.bindings()[0].stride, 48);
+        for (layout, floats) in [
+            (VertexLayout::POSITION_NORMAL, 6),
+            (VertexLayout::POSITION_NORMAL_UV, 8),
+            (VertexLayout::POSITION_NORMAL_UV_TANGENT, 12),
+        ] {
+            let mesh = SphereMesh::new(8, layout).unwrap();
+            assert_eq!(mesh.vertices.len(), mesh.vertex_count() * floats);
+        }
         assert!(SphereMesh::new(7, VertexLayout::POSITION_NORMAL).is_err());
-        assert!(SphereMesh::new(8, VertexLayout { uv: false, tangent: true }).is_err());
+        let tangent_without_uv = VertexLayout::new(&[Attribute::Position, Attribute::Normal, Attribute::Tangent]);
+        assert!(SphereMesh::new(8, tangent_without_uv).is_err());
     }
 
     #[test]

@@ -71,18 +71,51 @@ pub fn noise_texture(width: u32, height: u32, seed: u32) -> image::RgbaImage {
     })
 }
 
+/// The path of a file under the repository's `assets/` folder, found from the crate root (so a
+/// lesson finds its textures from any working directory).
+pub fn asset(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(relative)
+}
+
+/// The temporary name a file is written under before it is renamed to `path`.
+fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(".partial");
+    path.with_file_name(name)
+}
+
+/// Renames the finished temporary file to its final name (an atomic step on one file system).
+fn publish(tmp: &Path, path: &Path) -> Result<()> {
+    std::fs::rename(tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(tmp);
+        Error::Io { action: "cannot write", path: path.into(), source }
+    })?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
 /// Writes `img` as a PNG, creating the folder. It writes a temporary file first and renames
 /// it, so a crash or a full disk never leaves a half-written PNG under the final name.
 pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     create_parent(path)?;
-    let tmp = path.with_extension("png.partial");
+    let tmp = partial_path(path);
     img.save_with_format(&tmp, image::ImageFormat::Png).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::Image { path: path.into(), message: format!("cannot write PNG: {e}") }
     })?;
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
+    publish(&tmp, path)
+}
+
+/// Writes a text file (CSV, Markdown, JSON) the same way as [`save_png`]: folder created,
+/// temporary file, then a rename, so no reader ever sees half a table.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    create_parent(path)?;
+    let tmp = partial_path(path);
+    std::fs::write(&tmp, text).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Io { action: "cannot write", path: path.into(), source }
+    })?;
+    publish(&tmp, path)
 }
 
 /// Lays images out in a grid, `columns` wide, with a 4-pixel dark gap: lessons put the cases

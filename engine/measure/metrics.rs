@@ -5,17 +5,23 @@
 //! figure in decibels (higher is better; each 6 dB halves the RMS error). FLIP sees
 //! structure (aliasing, moiré, blur) the way a person does; PSNR counts only squared error.
 
-/// Mean FLIP error of `actual` against `reference` (same size), at FLIP's default viewing
-/// conditions (67 pixels per degree: a 0.7 m away 24" monitor).
-pub fn flip_mean(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f32 {
+/// The per-pixel FLIP error map of `actual` against `reference` (same size), at FLIP's
+/// default viewing conditions (67 pixels per degree: a 24" monitor 0.7 m away). Alpha is
+/// ignored: every lesson image is opaque.
+pub fn flip_map(reference: &image::RgbaImage, actual: &image::RgbaImage) -> nv_flip::FlipImageFloat {
     let rgb = |img: &image::RgbaImage| -> Vec<u8> { img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect() };
     let (w, h) = actual.dimensions();
-    let map = nv_flip::flip(
+    nv_flip::flip(
         nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference)),
         nv_flip::FlipImageRgb8::with_data(w, h, &rgb(actual)),
         nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    nv_flip::FlipPool::from_image(&map).mean()
+    )
+}
+
+/// Mean FLIP error of `actual` against `reference` (same size): 0 identical, 1 maximally
+/// different.
+pub fn flip_mean(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f32 {
+    nv_flip::FlipPool::from_image(&flip_map(reference, actual)).mean()
 }
 
 /// PSNR in dB of the RGB channels of `actual` against `reference`, peak 255; infinite for

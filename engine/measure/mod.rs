@@ -5,3 +5,5 @@ pub mod lod_check;
 pub mod metrics;
 pub mod normal_truth;
 pub mod plot;
+pub mod screenshot;
+pub mod stats;

@@ -3,9 +3,9 @@
 //!
 //! The vertex layout holds only the attributes the file has: position and normal always
 //! (normals are computed when missing), the texture coordinate only if the file has UVs.
-//! A pipeline for such a mesh must therefore be built from [`GpuMesh::vertex_attributes`],
-//! which lists exactly what the buffer holds; a shader reading a location that is not in
-//! the layout is a validation error.
+//! A pipeline for such a mesh must therefore be built from [`GpuMesh::layout`], which lists
+//! exactly what the buffer holds; a shader reading a location that is not in the layout is a
+//! validation error.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -13,6 +13,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::{Error, Result};
+use crate::geometry::vertex::{Attribute, VertexLayout};
 use crate::mesh_obj::{Interleaved, MeshObjFile, MeshPart};
 use crate::texture;
 use crate::texture::mip_chain::FilterMode;
@@ -26,10 +27,9 @@ pub struct GpuMesh {
     pub vertices: Buffer,
     /// `u32` indices, three per triangle.
     pub indices: Buffer,
-    /// Bytes per vertex.
-    pub stride: u32,
-    /// Whether the vertices carry a texture coordinate (at location 2).
-    pub has_uvs: bool,
+    /// What each vertex holds: [`VertexLayout::POSITION_NORMAL`], or
+    /// [`VertexLayout::POSITION_NORMAL_UV`] when the file has texture coordinates.
+    pub layout: VertexLayout,
     /// The draw calls: index ranges with their material.
     pub parts: Vec<MeshPart>,
     /// Total number of indices.
@@ -42,6 +42,14 @@ impl GpuMesh {
     /// checked against the vertex count here.
     pub fn upload(device: &Arc<Device>, mesh: &MeshObjFile) -> Result<Self> {
         let Interleaved { data, stride, uv_offset } = mesh.interleaved()?;
+        let layout = if uv_offset.is_some() { VertexLayout::POSITION_NORMAL_UV } else { VertexLayout::POSITION_NORMAL };
+        // The interleaving and the layout must agree byte for byte, or the shader reads garbage.
+        if layout.stride() != stride || uv_offset.is_some_and(|o| Some(o) != layout.offset_of(Attribute::Uv)) {
+            return Err(Error::invalid(
+                format!("vertex layout of {}", mesh.name()),
+                format!("stride {stride} and uv offset {uv_offset:?} do not match {:?}", layout.attributes()),
+            ));
+        }
         let vertex_count = mesh.positions().len();
         if let Some(bad) = mesh.indices().iter().find(|&&i| i as usize >= vertex_count) {
             return Err(Error::invalid(
@@ -56,33 +64,12 @@ impl GpuMesh {
             Buffer::with_data(device, &format!("{name} vertices"), vk::BufferUsageFlags::VERTEX_BUFFER, &data)?;
         let indices =
             Buffer::with_data(device, &format!("{name} indices"), vk::BufferUsageFlags::INDEX_BUFFER, mesh.indices())?;
-        Ok(GpuMesh {
-            vertices,
-            indices,
-            stride,
-            has_uvs: uv_offset.is_some(),
-            parts: mesh.parts().to_vec(),
-            index_count,
-        })
+        Ok(GpuMesh { vertices, indices, layout, parts: mesh.parts().to_vec(), index_count })
     }
 
-    /// Binding 0: one vertex after another.
-    pub fn vertex_bindings(&self) -> [vk::VertexInputBindingDescription; 1] {
-        [vk::VertexInputBindingDescription { binding: 0, stride: self.stride, input_rate: vk::VertexInputRate::VERTEX }]
-    }
-
-    /// Location 0 position (`vec3`), 1 normal (`vec3`), and 2 uv (`vec2`) if present.
-    pub fn vertex_attributes(&self) -> Vec<vk::VertexInputAttributeDescription> {
-        let attr =
-            |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
-        let mut v = vec![
-            attr(0, vk::Format::R32G32B32_SFLOAT, Interleaved::POSITION_OFFSET),
-            attr(1, vk::Format::R32G32B32_SFLOAT, Interleaved::NORMAL_OFFSET),
-        ];
-        if self.has_uvs {
-            v.push(attr(2, vk::Format::R32G32_SFLOAT, 24));
-        }
-        v
+    /// Whether the vertices carry a texture coordinate (location 2).
+    pub fn has_uvs(&self) -> bool {
+        self.layout.has(Attribute::Uv)
     }
 
     /// Binds the buffers (once per mesh, inside rendering).
@@ -104,14 +91,14 @@ impl GpuMesh {
 /// Loads a colour texture (such as a `map_Kd`) with a full mip chain, averaged in linear
 /// light (sRGB values are not linear: averaging them directly darkens fine detail), and
 /// uploads it as `R8G8B8A8_SRGB`.
-pub fn load_srgb_texture_with_mips(device: &Arc<Device>, path: &Path) -> Result<Image> {
+pub fn load_srgb_texture_with_mips(device: &Arc<Device>, path: &Path) -> Result<Arc<Image>> {
     let img = texture::load_rgba8(path)?;
     upload_srgb_with_mips(device, &path.display().to_string(), &img)
 }
 
 /// Uploads an sRGB picture with its full mip chain, averaged in linear light by the exact
 /// area filter of [`crate::texture::mip_chain`].
-pub fn upload_srgb_with_mips(device: &Arc<Device>, name: &str, img: &image::RgbaImage) -> Result<Image> {
+pub fn upload_srgb_with_mips(device: &Arc<Device>, name: &str, img: &image::RgbaImage) -> Result<Arc<Image>> {
     let (image, _ms) = texture::upload_with_mips(
         device,
         name,

@@ -105,40 +105,32 @@ pub enum Shading {
 }
 
 /// The plane scene rendered into an sRGB target of a fixed size, with one texture.
-pub struct PlaneScene<'a> {
+pub struct PlaneScene {
     /// The camera.
     pub camera: PlaneCamera,
     /// The render target (`R8G8B8A8_SRGB`: the shader's linear output is encoded on write).
     pub target: OffscreenTarget,
-    texture: &'a Image,
+    texture: Arc<Image>,
     hardware: GraphicsPipeline,
     shader_aniso: GraphicsPipeline,
     device: Arc<Device>,
-    // Only its layout is used (compatible with every set made in `render`); freed last.
+    // Only its layout is used (compatible with every set made by `descriptor_set`).
     _layout_set: DescriptorSet,
-    _layout_sampler: Sampler,
 }
 
-impl<'a> PlaneScene<'a> {
+impl PlaneScene {
     /// Builds both pipelines and a `width`×`height` target for `texture` (an sRGB texture,
     /// ideally with a mip chain).
     pub fn new(
         device: &Arc<Device>,
-        texture: &'a Image,
+        texture: &Arc<Image>,
         (width, height): (u32, u32),
         camera: PlaneCamera,
     ) -> Result<Self> {
         let format = vk::Format::R8G8B8A8_SRGB;
         let layout_sampler = Sampler::new(device, "plane layout sampler", SamplerDesc::LINEAR)?;
-        let layout_set = DescriptorSet::new(
-            device,
-            "plane layout set",
-            &[Binding::Texture {
-                view: texture.view,
-                sampler: layout_sampler.raw,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-            }],
-        )?;
+        let layout_set =
+            DescriptorSet::new(device, "plane layout set", &[Binding::fragment_texture(texture, &layout_sampler)])?;
         let make = |name: &str, frag: &[u32]| {
             GraphicsPipeline::new(
                 device,
@@ -155,26 +147,17 @@ impl<'a> PlaneScene<'a> {
         Ok(PlaneScene {
             camera,
             target,
-            texture,
+            texture: texture.clone(),
             hardware,
             shader_aniso,
             device: device.clone(),
             _layout_set: layout_set,
-            _layout_sampler: layout_sampler,
         })
     }
 
     /// The descriptor set that hands this scene's texture and `sampler` to the shader.
-    pub fn descriptor_set(&self, sampler: &Sampler) -> Result<DescriptorSet> {
-        DescriptorSet::new(
-            &self.device,
-            "plane set",
-            &[Binding::Texture {
-                view: self.texture.view,
-                sampler: sampler.raw,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-            }],
-        )
+    pub fn descriptor_set(&self, sampler: &Arc<Sampler>) -> Result<DescriptorSet> {
+        DescriptorSet::new(&self.device, "plane set", &[Binding::fragment_texture(&self.texture, sampler)])
     }
 
     /// Draws one frame with `set` (from [`PlaneScene::descriptor_set`]) into the target and
@@ -199,7 +182,7 @@ impl<'a> PlaneScene<'a> {
     /// reads the image back and returns it with the GPU milliseconds of each timed frame.
     pub fn render_timed(
         &self,
-        sampler: &Sampler,
+        sampler: &Arc<Sampler>,
         shading: Shading,
         warmup: u32,
         frames: u32,
@@ -216,19 +199,8 @@ impl<'a> PlaneScene<'a> {
     }
 
     /// Renders once and returns the image.
-    pub fn render(&self, sampler: &Sampler, shading: Shading) -> Result<image::RgbaImage> {
+    pub fn render(&self, sampler: &Arc<Sampler>, shading: Shading) -> Result<image::RgbaImage> {
         Ok(self.render_timed(sampler, shading, 0, 1)?.0)
-    }
-}
-
-/// The median of some timings (NaN for none).
-pub fn median(times: &[f64]) -> f64 {
-    let mut t = times.to_vec();
-    t.sort_by(f64::total_cmp);
-    match t.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => t[n / 2],
-        n => 0.5 * (t[n / 2 - 1] + t[n / 2]),
     }
 }
 

@@ -17,6 +17,7 @@ use crate::geometry::sphere::SphereMesh;
 use crate::vulkan::buffer::Buffer;
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
 use crate::vulkan::offscreen::OffscreenTarget;
 use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::Sampler;
@@ -25,11 +26,10 @@ use crate::vulkan::sampler::Sampler;
 /// block (vertex and fragment stages), bindings 1.. the textures (fragment stage), all read
 /// through one sampler.
 pub struct SpherePass {
-    // Drop order: the pipeline before the set whose layout it uses, the buffers last; the
-    // device outlives them all through the Arc.
+    // The set holds its uniform buffer, textures and sampler; the device outlives them all
+    // through the Arc.
     pipeline: GraphicsPipeline,
     set: DescriptorSet,
-    _uniforms: Buffer,
     vertices: Buffer,
     indices: Buffer,
     index_count: u32,
@@ -48,22 +48,22 @@ impl SpherePass {
         name: &str,
         mesh: &SphereMesh,
         (vert, frag): (&[u32], &[u32]),
-        textures: &[vk::ImageView],
-        sampler: Option<&Sampler>,
+        textures: &[&Arc<Image>],
+        sampler: Option<&Arc<Sampler>>,
         uniforms: &T,
         color_format: vk::Format,
     ) -> Result<Self> {
         let ubo =
             Buffer::with_data(device, &format!("{name} globals"), vk::BufferUsageFlags::UNIFORM_BUFFER, &[*uniforms])?;
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let mut bindings = vec![Binding::Uniform { buffer: ubo.raw, stages }];
-        for &view in textures {
+        let mut bindings = vec![Binding::Uniform { buffer: Arc::new(ubo), stages }];
+        for image in textures {
             let sampler = sampler.ok_or_else(|| Error::invalid("sphere pass", "textures need a sampler"))?;
-            bindings.push(Binding::Texture { view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT });
+            bindings.push(Binding::fragment_texture(image, sampler));
         }
         let set = DescriptorSet::new(device, name, &bindings)?;
         let vertex_bindings = mesh.layout.bindings();
-        let vertex_attributes = mesh.layout.attributes();
+        let vertex_attributes = mesh.layout.descriptions();
         let set_layouts = [set.layout];
         let pipeline = GraphicsPipeline::new(
             device,
@@ -86,7 +86,6 @@ impl SpherePass {
         Ok(SpherePass {
             pipeline,
             set,
-            _uniforms: ubo,
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,

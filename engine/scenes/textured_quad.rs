@@ -8,6 +8,7 @@ use ash::vk;
 use glam::Mat3;
 
 use crate::error::Result;
+use crate::geometry::vertex::VertexLayout;
 use crate::vulkan::buffer::Buffer;
 use crate::vulkan::commands::draw_indexed_from;
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
@@ -18,7 +19,8 @@ use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::Sampler;
 use crate::vulkan::shaders;
 
-/// One quad vertex: clip-space position and texture coordinate.
+/// One quad vertex: clip-space position and texture coordinate
+/// ([`VertexLayout::QUAD`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct QuadVertex {
@@ -48,46 +50,26 @@ struct Push {
 /// Draws textured quads into an offscreen target: the pipeline, the descriptor set for one
 /// texture and sampler, and the target are made once and reused for every draw.
 pub struct QuadRenderer {
-    // Field order is drop order: target and pipeline before the set, the set before the
-    // sampler and texture it points at (the renderer owns them, so they cannot go first).
+    // The set keeps the texture and sampler it points at alive.
     target: OffscreenTarget,
     pipeline: GraphicsPipeline,
     set: DescriptorSet,
     indices: Buffer,
-    _sampler: Sampler,
-    _texture: Image,
     device: Arc<Device>,
 }
 
 impl QuadRenderer {
     /// Prepares to draw `texture` through `sampler` into `width`×`height` RGBA8 UNORM images.
-    /// The renderer takes ownership of both, so they live as long as its descriptor set.
-    pub fn new(device: &Arc<Device>, texture: Image, sampler: Sampler, (width, height): (u32, u32)) -> Result<Self> {
+    pub fn new(
+        device: &Arc<Device>,
+        texture: &Arc<Image>,
+        sampler: &Arc<Sampler>,
+        (width, height): (u32, u32),
+    ) -> Result<Self> {
         let format = vk::Format::R8G8B8A8_UNORM;
-        let set = DescriptorSet::new(
-            device,
-            "quad texture",
-            &[Binding::Texture { view: texture.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-        )?;
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<QuadVertex>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let attributes = [
-            vk::VertexInputAttributeDescription {
-                location: 0,
-                binding: 0,
-                format: vk::Format::R32G32_SFLOAT,
-                offset: 0,
-            },
-            vk::VertexInputAttributeDescription {
-                location: 1,
-                binding: 0,
-                format: vk::Format::R32G32_SFLOAT,
-                offset: 8,
-            },
-        ];
+        let set = DescriptorSet::new(device, "quad texture", &[Binding::fragment_texture(texture, sampler)])?;
+        let layout = VertexLayout::QUAD;
+        let (bindings, attributes) = (layout.bindings(), layout.descriptions());
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
@@ -100,15 +82,7 @@ impl QuadRenderer {
         )?;
         let indices = Buffer::with_data(device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &INDICES)?;
         let target = OffscreenTarget::new(device, "quad target", width, height, format, false)?;
-        Ok(QuadRenderer {
-            target,
-            pipeline,
-            set,
-            indices,
-            _sampler: sampler,
-            _texture: texture,
-            device: device.clone(),
-        })
+        Ok(QuadRenderer { target, pipeline, set, indices, device: device.clone() })
     }
 
     /// Draws the given quads (each with its own UVs) over a grey background with the UV

@@ -42,7 +42,7 @@ pub fn load_luma8(path: &Path) -> Result<image::GrayImage> {
 /// unless `levels` holds only level 0 and the caller fills the rest (e.g. by blits) itself,
 /// in which case the image is left in `TRANSFER_DST_OPTIMAL` for levels 1.. and level 0 in
 /// `TRANSFER_DST_OPTIMAL` as well.
-pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Result<Image> {
+pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Result<Arc<Image>> {
     let texel = texel_size(desc.format).ok_or_else(|| {
         Error::invalid(
             format!("format of texture {}", desc.name),
@@ -145,12 +145,18 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
         }
         Ok(())
     })?;
-    Ok(image)
+    // Shared: the descriptor sets that sample it keep it alive.
+    Ok(Arc::new(image))
 }
 
 /// Uploads an 8-bit RGBA picture as a one-level 2D texture (`R8G8B8A8_SRGB` for colour,
 /// `R8G8B8A8_UNORM` for data such as normal maps).
-pub fn upload_rgba8(device: &Arc<Device>, name: &str, img: &image::RgbaImage, format: vk::Format) -> Result<Image> {
+pub fn upload_rgba8(
+    device: &Arc<Device>,
+    name: &str,
+    img: &image::RgbaImage,
+    format: vk::Format,
+) -> Result<Arc<Image>> {
     let desc = ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED);
     upload(device, desc, &[img.as_raw()])
 }
@@ -170,7 +176,7 @@ pub fn upload_with_mips(
     format: vk::Format,
     mode: FilterMode,
     extra_usage: vk::ImageUsageFlags,
-) -> Result<(Image, f64)> {
+) -> Result<(Arc<Image>, f64)> {
     let start = Instant::now();
     let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
     let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();

@@ -8,58 +8,110 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::{Result, VkContext};
+use crate::vulkan::buffer::Buffer;
 use crate::vulkan::device::Device;
+use crate::vulkan::image::Image;
+use crate::vulkan::image_view::ImageView;
+use crate::vulkan::sampler::Sampler;
 
 /// One resource of a descriptor set, in binding order.
-#[derive(Clone, Copy, Debug)]
+///
+/// A binding holds its resources by `Arc`, and the [`DescriptorSet`] keeps its bindings, so
+/// an image, view, sampler or buffer lives at least as long as every set that points at it:
+/// no owner has to keep "unused" fields around only to make the drop order right.
+#[derive(Clone)]
 pub enum Binding {
-    /// `uniform sampler2D/1D/3D` (an image view plus a sampler), in `SHADER_READ_ONLY_OPTIMAL`.
+    /// `uniform sampler2D/1D/3D`: the image's own view of every level and layer, plus a
+    /// sampler, in `SHADER_READ_ONLY_OPTIMAL`.
     Texture {
-        /// The image view to sample.
-        view: vk::ImageView,
+        /// The image to sample (through its full view, [`Image::view`]).
+        image: Arc<Image>,
         /// How to sample it.
-        sampler: vk::Sampler,
+        sampler: Arc<Sampler>,
+        /// Shader stages that read it.
+        stages: vk::ShaderStageFlags,
+    },
+    /// `uniform sampler2D` through an extra view (a swizzle, one mip level), plus a sampler.
+    TextureView {
+        /// The view to sample; it keeps its image alive.
+        view: Arc<ImageView>,
+        /// How to sample it.
+        sampler: Arc<Sampler>,
         /// Shader stages that read it.
         stages: vk::ShaderStageFlags,
     },
     /// `uniform Block { ... }`.
     Uniform {
         /// The whole buffer is bound.
-        buffer: vk::Buffer,
+        buffer: Arc<Buffer>,
         /// Shader stages that read it.
         stages: vk::ShaderStageFlags,
     },
     /// `buffer Block { ... }` (read/write from compute or fragment shaders).
     Storage {
         /// The whole buffer is bound.
-        buffer: vk::Buffer,
+        buffer: Arc<Buffer>,
         /// Shader stages that access it.
         stages: vk::ShaderStageFlags,
     },
     /// `image2D` for compute writes, in `GENERAL` layout.
     StorageImage {
-        /// The image view, in `GENERAL` layout.
-        view: vk::ImageView,
+        /// The image, through its full view, in `GENERAL` layout.
+        image: Arc<Image>,
         /// Shader stages that access it.
         stages: vk::ShaderStageFlags,
     },
 }
 
 impl Binding {
+    /// A texture read by the fragment shader: the most common binding.
+    pub fn fragment_texture(image: &Arc<Image>, sampler: &Arc<Sampler>) -> Self {
+        Binding::Texture { image: image.clone(), sampler: sampler.clone(), stages: vk::ShaderStageFlags::FRAGMENT }
+    }
+
     fn ty(&self) -> vk::DescriptorType {
         match self {
-            Binding::Texture { .. } => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            Binding::Texture { .. } | Binding::TextureView { .. } => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
             Binding::Uniform { .. } => vk::DescriptorType::UNIFORM_BUFFER,
             Binding::Storage { .. } => vk::DescriptorType::STORAGE_BUFFER,
             Binding::StorageImage { .. } => vk::DescriptorType::STORAGE_IMAGE,
         }
     }
+
     fn stages(&self) -> vk::ShaderStageFlags {
         match *self {
             Binding::Texture { stages, .. }
+            | Binding::TextureView { stages, .. }
             | Binding::Uniform { stages, .. }
             | Binding::Storage { stages, .. }
             | Binding::StorageImage { stages, .. } => stages,
+        }
+    }
+
+    fn image_info(&self) -> vk::DescriptorImageInfo {
+        let sampled = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
+        match self {
+            Binding::Texture { image, sampler, .. } => {
+                vk::DescriptorImageInfo { sampler: sampler.raw, image_view: image.view, image_layout: sampled }
+            }
+            Binding::TextureView { view, sampler, .. } => {
+                vk::DescriptorImageInfo { sampler: sampler.raw, image_view: view.raw, image_layout: sampled }
+            }
+            Binding::StorageImage { image, .. } => vk::DescriptorImageInfo {
+                sampler: vk::Sampler::null(),
+                image_view: image.view,
+                image_layout: vk::ImageLayout::GENERAL,
+            },
+            _ => vk::DescriptorImageInfo::default(),
+        }
+    }
+
+    fn buffer_info(&self) -> vk::DescriptorBufferInfo {
+        match self {
+            Binding::Uniform { buffer, .. } | Binding::Storage { buffer, .. } => {
+                vk::DescriptorBufferInfo { buffer: buffer.raw, offset: 0, range: vk::WHOLE_SIZE }
+            }
+            _ => vk::DescriptorBufferInfo::default(),
         }
     }
 }
@@ -71,6 +123,9 @@ pub struct DescriptorSet {
     /// The set, for `vkCmdBindDescriptorSets`.
     pub set: vk::DescriptorSet,
     pool: vk::DescriptorPool,
+    // The resources the set points at, kept alive until the set is destroyed (they drop
+    // after `Drop::drop` has freed the pool).
+    _bindings: Vec<Binding>,
     device: Arc<Device>,
 }
 
@@ -102,6 +157,7 @@ impl DescriptorSet {
             layout,
             set: vk::DescriptorSet::null(),
             pool: vk::DescriptorPool::null(),
+            _bindings: bindings.to_vec(),
             device: device.clone(),
         };
         let Some(pool_info) = sizes_or_dummy else { return Ok(out) };
@@ -115,31 +171,8 @@ impl DescriptorSet {
             unsafe { device.raw.allocate_descriptor_sets(&alloc) }.vk(format!("vkAllocateDescriptorSets({name})"))?[0];
         device.set_name(out.set, name);
 
-        let image_infos: Vec<[vk::DescriptorImageInfo; 1]> = bindings
-            .iter()
-            .map(|b| match *b {
-                Binding::Texture { view, sampler, .. } => [vk::DescriptorImageInfo {
-                    sampler,
-                    image_view: view,
-                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                }],
-                Binding::StorageImage { view, .. } => [vk::DescriptorImageInfo {
-                    sampler: vk::Sampler::null(),
-                    image_view: view,
-                    image_layout: vk::ImageLayout::GENERAL,
-                }],
-                _ => [vk::DescriptorImageInfo::default()],
-            })
-            .collect();
-        let buffer_infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
-            .iter()
-            .map(|b| match *b {
-                Binding::Uniform { buffer, .. } | Binding::Storage { buffer, .. } => {
-                    [vk::DescriptorBufferInfo { buffer, offset: 0, range: vk::WHOLE_SIZE }]
-                }
-                _ => [vk::DescriptorBufferInfo::default()],
-            })
-            .collect();
+        let image_infos: Vec<[vk::DescriptorImageInfo; 1]> = bindings.iter().map(|b| [b.image_info()]).collect();
+        let buffer_infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings.iter().map(|b| [b.buffer_info()]).collect();
         let writes: Vec<vk::WriteDescriptorSet> = bindings
             .iter()
             .enumerate()
@@ -147,12 +180,15 @@ impl DescriptorSet {
                 let w =
                     vk::WriteDescriptorSet::default().dst_set(out.set).dst_binding(i as u32).descriptor_type(b.ty());
                 match b {
-                    Binding::Texture { .. } | Binding::StorageImage { .. } => w.image_info(&image_infos[i]),
+                    Binding::Texture { .. } | Binding::TextureView { .. } | Binding::StorageImage { .. } => {
+                        w.image_info(&image_infos[i])
+                    }
                     _ => w.buffer_info(&buffer_infos[i]),
                 }
             })
             .collect();
-        // SAFETY: every write refers to live handles supplied by the caller and to the infos above.
+        // SAFETY: every write refers to live handles (kept alive by `_bindings`) and to the
+        // infos above.
         unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
         Ok(out)
     }

@@ -210,8 +210,9 @@ impl Image {
     }
 
     /// Creates an extra view with a component swizzle (e.g. an R8 texture read as luminance).
-    /// The caller owns the view and destroys it with [`Image::destroy_view`] before the image.
-    pub fn create_view(
+    /// [`ImageView`](crate::vulkan::image_view::ImageView) owns it and destroys it with
+    /// [`Image::destroy_view`] while the image is still alive.
+    pub(crate) fn create_view(
         &self,
         ty: vk::ImageViewType,
         components: vk::ComponentMapping,
@@ -231,7 +232,7 @@ impl Image {
     }
 
     /// Destroys a view made by [`Image::create_view`].
-    pub fn destroy_view(&self, view: vk::ImageView) {
+    pub(crate) fn destroy_view(&self, view: vk::ImageView) {
         // SAFETY: the caller promises the view is no longer in use (the GPU is idle).
         unsafe { self.device.raw.destroy_image_view(view, None) };
     }

@@ -89,8 +89,9 @@ pub struct Sampler {
 }
 
 impl Sampler {
-    /// Creates the sampler, checking anisotropy and mirror-clamp support first.
-    pub fn new(device: &Arc<Device>, name: &str, desc: SamplerDesc) -> Result<Self> {
+    /// Creates the sampler, checking anisotropy and mirror-clamp support first. It comes
+    /// shared (`Arc`): descriptor sets that use it keep it alive.
+    pub fn new(device: &Arc<Device>, name: &str, desc: SamplerDesc) -> Result<Arc<Self>> {
         if let Some(level) = desc.anisotropy {
             let max = device.limits().max_sampler_anisotropy;
             if !device.anisotropy_supported {
@@ -144,7 +145,7 @@ impl Sampler {
         // SAFETY: every field was checked against the device's limits above.
         let raw = unsafe { device.raw.create_sampler(&info, None) }.vk(format!("vkCreateSampler({name})"))?;
         device.set_name(raw, name);
-        Ok(Sampler { raw, desc, device: device.clone() })
+        Ok(Arc::new(Sampler { raw, desc, device: device.clone() }))
     }
 }
 
