@@ -12,11 +12,13 @@
 //! fields for the four minification modes of the slide: `min_filter` (nearest or bilinear
 //! inside a level) and `mipmap_mode` (the nearest level, or a blend of the two nearest).
 //!
-//! This lesson fills the chain the classic GPU way, **the blit loop written out below**
-//! ([`record_blit_chain`]): each level is a linear-filtered `vkCmdBlitImage` of the previous
-//! one, with the barriers that move each level from "written" to "read" in between. (The
-//! exact alternative, an area-weighted box filter in linear light, is `MipChain::build` in
-//! the engine: `--mipgen exact`.) It then draws the textured ground plane to the horizon
+//! This lesson fills the chain the classic GPU way, **the blit loop**: each level is a
+//! linear-filtered `vkCmdBlitImage` of the previous one, with the barriers that move each
+//! level from "written" to "read" in between. Read it beside this lesson in
+//! `engine/texture/blit_chain.rs` (`record_blit_chain`, every barrier explained): it lives in
+//! the engine because the filtering report and the tests use the same loop. (The exact
+//! alternative, an area-weighted box filter in linear light, is `MipChain::build`:
+//! `--mipgen exact`.) It then draws the textured ground plane to the horizon
 //! without mipmaps and with each of the four modes, and with *tinted* levels so you can see
 //! where the sampler switches from one level to the next.
 //!
@@ -54,9 +56,10 @@ use std::sync::Arc;
 
 use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::scenes::plane::{plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::scenes::plane::{plane_texture, plane_texture_image, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, FilterMode, MipChain};
-use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
+use parvo::texture::{blit_chain, MipGen};
+use parvo::{texture, vk, Device, Image, Result, Sampler, SamplerDesc};
 
 /// Lesson 06: minification, mip chains and the four mip modes.
 #[derive(Parser, Debug)]
@@ -64,12 +67,12 @@ use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc}
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
-    /// Which plane images to draw: all, or one mode.
-    #[arg(long, default_value = "all", value_parser = ["all", "none", "nearest-mipmap-nearest", "linear-mipmap-nearest", "nearest-mipmap-linear", "linear-mipmap-linear"])]
-    mode: String,
-    /// How the mip chain is made: GPU blits (this lesson's loop) or the exact CPU area filter.
-    #[arg(long, default_value = "blit", value_parser = ["blit", "exact"])]
-    mipgen: String,
+    /// Which plane images to draw: all, or one mode (`none` = no mipmaps).
+    #[arg(long, value_enum, default_value_t = ModeArg::All)]
+    mode: ModeArg,
+    /// How the mip chain is made: GPU blits (the classic loop) or the exact CPU area filter.
+    #[arg(long, value_enum, default_value_t = MipGen::Blit)]
+    mipgen: MipGen,
     /// Added to every LOD (negative: sharper and noisier, positive: blurrier).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     lod_bias: f32,
@@ -81,10 +84,34 @@ struct Args {
     height: u32,
 }
 
+/// `--mode`: all images, or one of [`MODES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ModeArg {
+    /// Every mode.
+    All,
+    /// No mipmaps (level 0 only).
+    None,
+    /// Slide mode 1.
+    NearestMipmapNearest,
+    /// Slide mode 2 (the slide calls it "nearest-mipmap-linear").
+    LinearMipmapNearest,
+    /// Slide mode 3 (the slide calls it "linear-mipmap-nearest").
+    NearestMipmapLinear,
+    /// Slide mode 4, trilinear.
+    LinearMipmapLinear,
+}
+
+impl ModeArg {
+    /// Whether the image of `MODES[index]` is wanted.
+    fn wants(self, index: usize) -> bool {
+        self == ModeArg::All || self as usize - 1 == index
+    }
+}
+
 /// A sampler for the plane with every field written out. Only three fields choose the mode:
 /// `min_filter` (nearest or bilinear *inside* a level), `mipmap_mode` (the nearest level, or
 /// a blend of the two nearest) and `max_lod` (0 = level 0 only, i.e. no mipmapping).
-pub const fn mode_sampler(min_filter: vk::Filter, mipmap_mode: vk::SamplerMipmapMode, max_lod: f32) -> SamplerDesc {
+const fn mode_sampler(min_filter: vk::Filter, mipmap_mode: vk::SamplerMipmapMode, max_lod: f32) -> SamplerDesc {
     SamplerDesc {
         // Near the camera the plane is magnified; use the same filter there, as the
         // engine's presets do, so each image shows one filter.
@@ -103,7 +130,7 @@ pub const fn mode_sampler(min_filter: vk::Filter, mipmap_mode: vk::SamplerMipmap
 
 /// The four modes of the slide plus "no mipmaps", in slide order, with file names. The names
 /// are OpenGL's (filter, then mip selection); the slide swaps modes 2 and 3 (see above).
-pub const MODES: [(&str, SamplerDesc); 5] = {
+const MODES: [(&str, SamplerDesc); 5] = {
     use vk::Filter as F;
     use vk::SamplerMipmapMode as M;
     [
@@ -120,117 +147,9 @@ pub const MODES: [(&str, SamplerDesc); 5] = {
     ]
 };
 
-/// Records the classic mip-generation loop: level `i` is a linearly filtered blit of level
-/// `i − 1`, for every level of `image`. On entry every level is in `TRANSFER_DST_OPTIMAL`
-/// with level 0 written (by a copy); on exit every level is in `SHADER_READ_ONLY_OPTIMAL`.
-///
-/// One bilinear sample per destination texel: exact for even sizes (the 2×2 box), but for
-/// odd sizes some source texels get no weight (see the tests and `docs/sampling.md`).
-pub fn record_blit_chain(device: &Device, cmd: vk::CommandBuffer, image: &Arc<Image>) {
-    let levels = image.desc.mip_levels;
-    let transfer = vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT;
-    let shaders = vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER;
-    let corner = |e: vk::Extent3D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: e.depth as i32 };
-    let layers = |level: u32| vk::ImageSubresourceLayers {
-        aspect_mask: vk::ImageAspectFlags::COLOR,
-        mip_level: level,
-        base_array_layer: 0,
-        layer_count: image.desc.layers,
-    };
-    for i in 1..levels {
-        // Level i−1 was just written (the upload's copy for level 0, the previous blit
-        // otherwise): those writes must finish before the blit reads it, and it becomes a
-        // transfer source.
-        image.barrier(
-            cmd,
-            image.level_range(i - 1),
-            (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::TRANSFER_SRC_OPTIMAL),
-            (transfer, vk::AccessFlags2::TRANSFER_WRITE),
-            (vk::PipelineStageFlags2::BLIT, vk::AccessFlags2::TRANSFER_READ),
-        );
-        let blit = vk::ImageBlit {
-            src_subresource: layers(i - 1),
-            src_offsets: [vk::Offset3D::default(), corner(image.level_extent(i - 1))],
-            dst_subresource: layers(i),
-            dst_offsets: [vk::Offset3D::default(), corner(image.level_extent(i))],
-        };
-        // SAFETY: level i−1 is TRANSFER_SRC_OPTIMAL and level i TRANSFER_DST_OPTIMAL (set by
-        // the upload); both regions lie inside their levels; the format supports linear
-        // blits (checked by `mip_chain::check_blit_support` before recording).
-        unsafe {
-            device.raw.cmd_blit_image(
-                cmd,
-                image.raw,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                image.raw,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[blit],
-                vk::Filter::LINEAR,
-            )
-        };
-        // Level i−1 is final: the blit's read must finish before anything reuses it, and
-        // shaders will sample it.
-        image.barrier(
-            cmd,
-            image.level_range(i - 1),
-            (vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-            (vk::PipelineStageFlags2::BLIT, vk::AccessFlags2::TRANSFER_READ),
-            (shaders, vk::AccessFlags2::SHADER_SAMPLED_READ),
-        );
-    }
-    // The last level was only written (by the last blit, or by the upload if there is one
-    // level): make those writes visible to the shaders' sampled reads.
-    image.barrier(
-        cmd,
-        image.level_range(levels - 1),
-        (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-        (transfer, vk::AccessFlags2::TRANSFER_WRITE),
-        (shaders, vk::AccessFlags2::SHADER_SAMPLED_READ),
-    );
-}
-
-/// Uploads level 0 (`width`×`height` RGBA8 bytes) of a texture with a full chain and fills the
-/// rest with [`record_blit_chain`]. Checks first that `format` allows linear blits.
-pub fn upload_with_blits(
-    device: &Arc<Device>,
-    name: &str,
-    level0: &[u8],
-    (width, height): (u32, u32),
-    format: vk::Format,
-) -> Result<Arc<Image>> {
-    mip_chain::check_blit_support(device, format)?;
-    let desc = ImageDesc {
-        mip_levels: mip_chain::level_count(width, height, 1),
-        ..ImageDesc::new_2d(name, width, height, format, vk::ImageUsageFlags::TRANSFER_SRC)
-    };
-    // Only level 0 is given: `upload` leaves every level in TRANSFER_DST_OPTIMAL for us.
-    let image = texture::upload(device, desc, &[level0])?;
-    device.submit_once(&format!("mip chain of {name}"), |cmd| {
-        record_blit_chain(device, cmd, &image);
-        Ok(())
-    })?;
-    Ok(image)
-}
-
-/// Uploads a chain made on the CPU (every level given).
-pub fn upload_levels(
-    device: &Arc<Device>,
-    name: &str,
-    levels: &[Vec<u8>],
-    (width, height): (u32, u32),
-    format: vk::Format,
-) -> Result<Arc<Image>> {
-    let desc = ImageDesc {
-        mip_levels: levels.len() as u32,
-        ..ImageDesc::new_2d(name, width, height, format, vk::ImageUsageFlags::TRANSFER_SRC)
-    };
-    let slices: Vec<&[u8]> = levels.iter().map(|l| l.as_slice()).collect();
-    texture::upload(device, desc, &slices)
-}
-
 /// The tint of level `level`: level 0 white (untinted), then red, green, blue, yellow,
 /// magenta, cyan, orange, and grey for the rest.
-pub fn tint(level: usize) -> [f32; 3] {
+fn tint(level: usize) -> [f32; 3] {
     const TINTS: [[f32; 3]; 8] = [
         [1.0, 1.0, 1.0],
         [1.0, 0.25, 0.25],
@@ -246,7 +165,7 @@ pub fn tint(level: usize) -> [f32; 3] {
 
 /// A chain whose every level is multiplied by its [`tint`] (in linear light), so the picture
 /// shows which level the sampler read.
-pub fn tinted_levels(chain: &MipChain) -> Vec<Vec<u8>> {
+fn tinted_levels(chain: &MipChain) -> Vec<Vec<u8>> {
     let mut tinted = chain.clone();
     for (l, level) in tinted.levels.iter_mut().enumerate() {
         let t = tint(l);
@@ -260,7 +179,7 @@ pub fn tinted_levels(chain: &MipChain) -> Vec<Vec<u8>> {
 }
 
 /// The slide's chain laid out left to right at natural size, 2-pixel gaps, on dark grey.
-pub fn chain_strip(levels: &[(u32, u32, Vec<u8>)]) -> image::RgbaImage {
+fn chain_strip(levels: &[(u32, u32, Vec<u8>)]) -> image::RgbaImage {
     let width: u32 = levels.iter().map(|l| l.0 + 2).sum::<u32>() + 2;
     let height = levels.iter().map(|l| l.1).max().unwrap_or(1) + 4;
     let mut strip = image::RgbaImage::from_pixel(width, height, image::Rgba([48, 48, 48, 255]));
@@ -275,7 +194,7 @@ pub fn chain_strip(levels: &[(u32, u32, Vec<u8>)]) -> image::RgbaImage {
 }
 
 /// A 256×64 texture for the non-square chain: a hue ramp across, bars every 16 texels.
-pub fn slide_texture() -> image::RgbaImage {
+fn slide_texture() -> image::RgbaImage {
     image::RgbaImage::from_fn(256, 64, |x, y| {
         if x % 32 < 2 || y % 16 < 2 {
             return image::Rgba([20, 20, 20, 255]);
@@ -288,11 +207,11 @@ pub fn slide_texture() -> image::RgbaImage {
     })
 }
 
-/// Generates the slide's 256×64 chain with [`upload_with_blits`] and reads every level back.
-pub fn slide_chain(device: &Arc<Device>) -> Result<Vec<(u32, u32, Vec<u8>)>> {
+/// Generates the slide's 256×64 chain with GPU blits and reads every level back.
+fn slide_chain(device: &Arc<Device>) -> Result<Vec<(u32, u32, Vec<u8>)>> {
     let tex = slide_texture();
     let format = vk::Format::R8G8B8A8_SRGB;
-    let image = upload_with_blits(device, "256x64 chain", tex.as_raw(), tex.dimensions(), format)?;
+    let image = blit_chain::upload_with_blits(device, "256x64 chain", tex.as_raw(), tex.dimensions(), format)?;
     (0..image.desc.mip_levels)
         .map(|l| {
             let e = image.level_extent(l);
@@ -305,21 +224,22 @@ pub fn slide_chain(device: &Arc<Device>) -> Result<Vec<(u32, u32, Vec<u8>)>> {
         .collect()
 }
 
-/// The plane's texture (256×256 sRGB) with its chain made by `mipgen` ("blit" or "exact"),
-/// optionally tinted per level (tinting needs the CPU chain, so it uses the exact filter).
-pub fn plane_texture_image(device: &Arc<Device>, mipgen: &str, tinted: bool) -> Result<Arc<Image>> {
+/// The plane's texture (256×256 sRGB) with every level tinted by [`tint`] (tinting needs the
+/// CPU chain, so it uses the exact filter).
+fn tinted_plane_texture(device: &Arc<Device>) -> Result<Arc<Image>> {
     let tex = plane_texture(256);
-    let format = vk::Format::R8G8B8A8_SRGB;
-    if mipgen == "blit" && !tinted {
-        return upload_with_blits(device, "plane texture", tex.as_raw(), tex.dimensions(), format);
-    }
     let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
-    let levels = if tinted { tinted_levels(&chain) } else { chain.to_bytes() };
-    upload_levels(device, "plane texture", &levels, tex.dimensions(), format)
+    texture::upload_levels(
+        device,
+        "tinted plane texture",
+        &tinted_levels(&chain),
+        (256, 256),
+        vk::Format::R8G8B8A8_SRGB,
+    )
 }
 
 /// Draws the plane with `sampler` (REPEAT is set here: the texture tiles the plane).
-pub fn render_plane(
+fn render_plane(
     device: &Arc<Device>,
     texture: &Arc<Image>,
     sampler: SamplerDesc,
@@ -329,7 +249,7 @@ pub fn render_plane(
 }
 
 /// [`render_plane`] from any camera.
-pub fn render_plane_from(
+fn render_plane_from(
     device: &Arc<Device>,
     texture: &Arc<Image>,
     sampler: SamplerDesc,
@@ -346,7 +266,7 @@ pub fn render_plane_from(
 /// per-pixel change (×4, as grey) and its mean over the upper half of the image (the far
 /// plane and the sky) in 8-bit levels. Without mipmaps far pixels jump to unrelated texels
 /// (the slide's flicker); with mipmaps they change about as little as the camera moved.
-pub fn flicker(
+fn flicker(
     device: &Arc<Device>,
     texture: &Arc<Image>,
     sampler: SamplerDesc,
@@ -386,16 +306,14 @@ fn run(args: Args) -> Result<()> {
     );
     save_png(&out.join("06_chain_256x64.png"), &chain_strip(&chain))?;
 
-    let texture = plane_texture_image(&device, &args.mipgen, false)?;
+    let texture = plane_texture_image(&device, args.mipgen)?;
     let plane = mip_chain::memory(256, 256, 1, 4);
     println!(
         "plane texture 256x256 RGBA8: {} bytes alone, {} with its {} levels; the driver allocated {} bytes",
         plane.base_bytes, plane.chain_bytes, texture.desc.mip_levels, texture.memory_bytes
     );
-    for (name, desc) in MODES {
-        let wanted =
-            args.mode == "all" || args.mode.replace('-', "_") == name || (args.mode == "none" && name == "no_mipmaps");
-        if !wanted {
+    for (i, (name, desc)) in MODES.into_iter().enumerate() {
+        if !args.mode.wants(i) {
             continue;
         }
         let img = render_plane(&device, &texture, SamplerDesc { lod_bias: args.lod_bias, ..desc }, size)?;
@@ -410,7 +328,7 @@ fn run(args: Args) -> Result<()> {
     );
     save_png(&out.join("06_flicker.png"), &lesson::grid(&[&none, &tri], 2))?;
 
-    let tinted = plane_texture_image(&device, "exact", true)?;
+    let tinted = tinted_plane_texture(&device)?;
     let bias = args.lod_bias;
     let img =
         render_plane(&device, &tinted, SamplerDesc { lod_bias: bias, ..SamplerDesc::LINEAR_MIPMAP_NEAREST }, size)?;
@@ -424,4 +342,153 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 06: screenshots of the plane without mipmaps, with the four modes, with tinted
+    //! levels, and of the slide's 256×64 chain; and that mipmapping really removes the noise.
+
+    use super::*;
+    use parvo::measure::metrics::flip_mean;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera};
+    use parvo::SamplerDesc;
+
+    /// Test size: small enough for a few seconds on lavapipe, large enough to show the horizon.
+    const SIZE: (u32, u32) = (256, 192);
+
+    /// Threshold for the plane images: lavapipe is byte-identical run to run; the no-mipmap image
+    /// is high-frequency noise where other CPUs' rounding could flip single texels, and FLIP
+    /// weighs such isolated flips lightly, so a mean of 0.02 (percentile 99 % under 0.5). A wrong
+    /// mip mode changes the whole far half (checked below: far above the threshold).
+    const PLANE: Thresholds = Thresholds { mean: 0.02, percentile: Some((0.99, 0.5)) };
+
+    #[test]
+    fn screenshots_of_the_four_modes() {
+        let device = lavapipe();
+        let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
+        let mut images = Vec::new();
+        for (name, desc) in MODES {
+            let img = render_plane(&device, &texture, desc, SIZE).unwrap();
+            check_screenshot(&format!("06_{name}"), &img, PLANE);
+            images.push(img);
+        }
+        // The modes really differ: no mipmaps against trilinear is far above the threshold.
+        let m = flip_mean(&images[0], &images[4]);
+        assert!(m > 3.0 * PLANE.mean, "no mipmaps vs trilinear differ only by {m}");
+        assert_clean(&device);
+    }
+
+    /// The lesson's field-by-field samplers are the engine's named presets (whose docs carry
+    /// the slide's, OpenGL's and Vulkan's names), with REPEAT addressing.
+    #[test]
+    fn lesson_modes_are_the_engine_presets() {
+        let repeat = parvo::vk::SamplerAddressMode::REPEAT;
+        let presets = [
+            SamplerDesc::NEAREST,
+            SamplerDesc::NEAREST_MIPMAP_NEAREST,
+            SamplerDesc::LINEAR_MIPMAP_NEAREST,
+            SamplerDesc::NEAREST_MIPMAP_LINEAR,
+            SamplerDesc::LINEAR_MIPMAP_LINEAR,
+        ];
+        for ((name, desc), preset) in MODES.iter().zip(presets) {
+            assert_eq!(*desc, preset.with_address(repeat), "{name}");
+        }
+    }
+
+    /// Mipmapping removes the flicker: a camera step of about one texel changes the far half of
+    /// the picture several times more without mipmaps than with trilinear filtering.
+    #[test]
+    fn mipmaps_remove_the_flicker() {
+        let device = lavapipe();
+        let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
+        let (none, none_change) = flicker(&device, &texture, SamplerDesc::NEAREST, SIZE, 0.01).unwrap();
+        let (tri, tri_change) = flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE, 0.01).unwrap();
+        println!("far-half change per pixel: no mipmaps {none_change:.2} levels, trilinear {tri_change:.2}");
+        assert!(none_change > 3.0 * tri_change, "no mipmaps {none_change} vs trilinear {tri_change}");
+        check_screenshot("06_flicker", &parvo::lesson::grid(&[&none, &tri], 2), PLANE);
+        assert_clean(&device);
+    }
+
+    /// Mipmapping removes the noise: against the supersampled ground truth, trilinear is much
+    /// closer than no mipmaps.
+    #[test]
+    fn mipmaps_are_closer_to_the_ground_truth() {
+        let device = lavapipe();
+        let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
+        let truth = ground_truth(&PlaneCamera::CLASSIC, &plane_texture(256), SIZE);
+        let none = render_plane(&device, &texture, SamplerDesc::NEAREST, SIZE).unwrap();
+        let tri = render_plane(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE).unwrap();
+        let (e_none, e_tri) = (flip_mean(&truth, &none), flip_mean(&truth, &tri));
+        println!("FLIP against ground truth: no mipmaps {e_none:.4}, trilinear {e_tri:.4}");
+        assert!(e_tri < 0.8 * e_none, "trilinear {e_tri} not clearly better than no mipmaps {e_none}");
+        assert_clean(&device);
+    }
+
+    /// Tinted levels: level 0 (untinted) at the bottom, then red (level 1), green (level 2) and
+    /// blue (level 3) bands further up, in that order; with trilinear the bands blend.
+    #[test]
+    fn tinted_levels_show_where_the_levels_switch() {
+        let device = lavapipe();
+        let tinted = tinted_plane_texture(&device).unwrap();
+        let img = render_plane(&device, &tinted, SamplerDesc::LINEAR_MIPMAP_NEAREST, SIZE).unwrap();
+        check_screenshot("06_tinted_levels", &img, PLANE);
+        let tri = render_plane(&device, &tinted, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE).unwrap();
+        check_screenshot("06_tinted_trilinear", &tri, PLANE);
+        // Which tint dominates a row (centre column average): the first row (from the bottom)
+        // where red, green and blue each dominates must come in level order.
+        let dominant = |y: u32| {
+            let (mut r, mut g, mut b) = (0u32, 0u32, 0u32);
+            for x in SIZE.0 / 4..3 * SIZE.0 / 4 {
+                let p = img.get_pixel(x, y);
+                r += u32::from(p[0]);
+                g += u32::from(p[1]);
+                b += u32::from(p[2]);
+            }
+            if g > r && g > b {
+                'g'
+            } else if b > r && b > g {
+                'b'
+            } else {
+                'r'
+            }
+        };
+        let first = |c: char| (0..SIZE.1).rev().find(|&y| dominant(y) == c);
+        let (g, b) = (first('g').unwrap(), first('b').unwrap());
+        assert!(g > b, "green band (level 2) must lie below blue (level 3): rows {g} and {b}");
+        assert_clean(&device);
+    }
+
+    /// The slide's chain written out level by level.
+    #[test]
+    fn screenshot_of_the_256x64_chain() {
+        let device = lavapipe();
+        let chain = slide_chain(&device).unwrap();
+        let strip = chain_strip(&chain);
+        // Box-filtered bars and ramps; same reasoning as lesson 01's threshold.
+        check_screenshot("06_chain_256x64", &strip, Thresholds { mean: 0.01, percentile: Some((0.999, 0.2)) });
+        assert_clean(&device);
+    }
+
+    /// The slide's example: 256×64 has 9 levels, each dimension halving and clamped at 1, and the
+    /// GPU chain of lesson 06 has exactly those levels (read back level by level).
+    #[test]
+    fn slide_chain_has_nine_levels_on_the_gpu() {
+        let expected = [[256, 64], [128, 32], [64, 16], [32, 8], [16, 4], [8, 2], [4, 1], [2, 1], [1, 1]];
+        let sizes: Vec<[u32; 2]> = mip_chain::level_extents(256, 64, 1).iter().map(|e| [e[0], e[1]]).collect();
+        assert_eq!(sizes, expected);
+        let device = lavapipe();
+        let chain = slide_chain(&device).unwrap();
+        let gpu: Vec<[u32; 2]> = chain.iter().map(|(w, h, _)| [*w, *h]).collect();
+        assert_eq!(gpu, expected);
+        for (w, h, bytes) in &chain {
+            assert_eq!(bytes.len() as u32, w * h * 4, "level {w}x{h}");
+        }
+        // One third more memory (a little less, because the small levels round down).
+        let m = mip_chain::memory(256, 64, 1, 4);
+        assert_eq!(m.base_bytes, 65536);
+        assert!((m.ratio() - 4.0 / 3.0).abs() < 1e-3, "ratio {}", m.ratio());
+        assert_clean(&device);
+    }
 }

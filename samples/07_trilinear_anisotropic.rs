@@ -46,9 +46,10 @@ use clap::Parser;
 use parvo::lesson::{self, save_png, CommonArgs};
 use parvo::measure::metrics::flip_mean;
 use parvo::measure::stats::median;
-use parvo::scenes::plane::{plane_texture, PlaneCamera, PlaneScene, Shading};
-use parvo::texture::mip_chain::{self, FilterMode, MipChain};
-use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc};
+use parvo::scenes::plane::{plane_texture_image, PlaneCamera, PlaneScene, Shading};
+use parvo::texture::mip_chain;
+use parvo::texture::MipGen;
+use parvo::{vk, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 07: trilinear against hardware and shader anisotropic filtering.
 #[derive(Parser, Debug)]
@@ -56,9 +57,9 @@ use parvo::{texture, vk, Device, Image, ImageDesc, Result, Sampler, SamplerDesc}
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
-    /// Draw only this anisotropy level (2, 4, 8 or 16) instead of all four.
-    #[arg(long, value_parser = ["2", "4", "8", "16"])]
-    max_aniso: Option<String>,
+    /// Draw only this anisotropy level instead of all four.
+    #[arg(long, value_enum)]
+    max_aniso: Option<Level>,
     /// Timed frames per image (after one untimed warm-up frame).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
@@ -74,10 +75,34 @@ struct Args {
 }
 
 /// The anisotropy levels of the slide (×2, ×4, ×8) and lavapipe's maximum, 16.
-pub const LEVELS: [u32; 4] = [2, 4, 8, 16];
+const LEVELS: [u32; 4] = [2, 4, 8, 16];
+
+/// `--max-aniso`: one of [`LEVELS`].
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Level {
+    /// ×2
+    #[value(name = "2")]
+    X2,
+    /// ×4
+    #[value(name = "4")]
+    X4,
+    /// ×8
+    #[value(name = "8")]
+    X8,
+    /// ×16
+    #[value(name = "16")]
+    X16,
+}
+
+impl Level {
+    /// The level as a number.
+    fn samples(self) -> u32 {
+        LEVELS[self as usize]
+    }
+}
 
 /// The trilinear sampler (slide mode 4), REPEAT so the texture tiles the plane.
-pub fn trilinear(lod_bias: f32) -> SamplerDesc {
+fn trilinear(lod_bias: f32) -> SamplerDesc {
     SamplerDesc {
         mag_filter: vk::Filter::LINEAR,
         min_filter: vk::Filter::LINEAR,
@@ -93,25 +118,12 @@ pub fn trilinear(lod_bias: f32) -> SamplerDesc {
 
 /// Trilinear plus hardware anisotropy of at most `level` (checked against the device's
 /// `samplerAnisotropy` feature and `maxSamplerAnisotropy` by `Sampler::new`).
-pub fn hardware_anisotropic(level: u32, lod_bias: f32) -> SamplerDesc {
+fn hardware_anisotropic(level: u32, lod_bias: f32) -> SamplerDesc {
     SamplerDesc { anisotropy: Some(level as f32), ..trilinear(lod_bias) }
 }
 
-/// The plane texture (256×256 sRGB) with the exact mip chain, made in linear light.
-pub fn plane_texture_image(device: &Arc<Device>) -> Result<Arc<Image>> {
-    let tex = plane_texture(256);
-    let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
-    let levels = chain.to_bytes();
-    let slices: Vec<&[u8]> = levels.iter().map(|l| l.as_slice()).collect();
-    let desc = ImageDesc {
-        mip_levels: levels.len() as u32,
-        ..ImageDesc::new_2d("plane texture", 256, 256, vk::Format::R8G8B8A8_SRGB, vk::ImageUsageFlags::SAMPLED)
-    };
-    texture::upload(device, desc, &slices)
-}
-
 /// One rendered configuration: its name, image and median GPU milliseconds.
-pub struct Rendered {
+struct Rendered {
     /// File-name stem, e.g. `hw_aniso_x4`.
     pub name: String,
     /// The picture.
@@ -121,14 +133,16 @@ pub struct Rendered {
 }
 
 /// Renders trilinear, hardware anisotropy and shader anisotropy at each of `levels`.
-pub fn render_all(
+fn render_all(
     device: &Arc<Device>,
     size: (u32, u32),
     levels: &[u32],
     frames: u32,
     lod_bias: f32,
 ) -> Result<Vec<Rendered>> {
-    let texture = plane_texture_image(device)?;
+    // The exact chain in linear light: the differences between filters are then the
+    // filters', not the chain's.
+    let texture = plane_texture_image(device, MipGen::Exact)?;
     let scene = PlaneScene::new(device, &texture, size, PlaneCamera::CLASSIC)?;
     let tri = Sampler::new(device, "trilinear", trilinear(lod_bias))?;
     let mut out = Vec::new();
@@ -151,8 +165,8 @@ pub fn render_all(
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let levels: Vec<u32> = match &args.max_aniso {
-        Some(n) => vec![n.parse().unwrap_or(16)],
+    let levels: Vec<u32> = match args.max_aniso {
+        Some(level) => vec![level.samples()],
         None => LEVELS.to_vec(),
     };
     let rendered = render_all(&device, (args.width, args.height), &levels, args.frames, args.lod_bias)?;
@@ -189,4 +203,56 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 07: screenshots of trilinear, hardware and shader anisotropy, and what each buys
+    //! against the supersampled ground truth.
+
+    use super::*;
+    use parvo::measure::metrics::flip_mean;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera};
+
+    const SIZE: (u32, u32) = (256, 192);
+
+    /// Every image of the lesson. Threshold: smooth filtered images, byte-identical run to run on
+    /// lavapipe; mean FLIP 0.01 leaves room for other CPUs' rounding (as in lesson 01). The
+    /// difference between trilinear and anisotropy ×16 is several times larger (checked below),
+    /// so a sampler that silently ignored the anisotropy field would fail.
+    #[test]
+    fn screenshots() {
+        let device = lavapipe();
+        let rendered = render_all(&device, SIZE, &LEVELS, 1, 0.0).unwrap();
+        let t = Thresholds { mean: 0.01, percentile: Some((0.99, 0.3)) };
+        for r in &rendered {
+            check_screenshot(&format!("07_{}", r.name), &r.image, t);
+        }
+        let tri = &rendered[0].image;
+        let by_name = |n: &str| &rendered.iter().find(|r| r.name == n).unwrap().image;
+        for name in ["hw_aniso_x16", "shader_aniso_x16"] {
+            let m = flip_mean(tri, by_name(name));
+            assert!(m > 2.0 * t.mean, "{name} differs from trilinear only by {m}");
+        }
+        assert_clean(&device);
+    }
+
+    /// Anisotropy is closer to the ground truth than trilinear, and the shader's N-sample scheme
+    /// improves from ×2 to ×16 (the levels differ, unlike lavapipe's on/off hardware path).
+    #[test]
+    fn anisotropy_is_closer_to_the_ground_truth() {
+        let device = lavapipe();
+        let rendered = render_all(&device, SIZE, &[2, 16], 1, 0.0).unwrap();
+        let truth = ground_truth(&PlaneCamera::CLASSIC, &plane_texture(256), SIZE);
+        let err = |n: &str| flip_mean(&truth, &rendered.iter().find(|r| r.name == n).unwrap().image);
+        let (tri, hw, s2, s16) =
+            (err("trilinear"), err("hw_aniso_x16"), err("shader_aniso_x2"), err("shader_aniso_x16"));
+        println!(
+            "FLIP against ground truth: trilinear {tri:.4}, hardware x16 {hw:.4}, shader x2 {s2:.4}, shader x16 {s16:.4}"
+        );
+        assert!(hw < tri && s16 < tri, "anisotropy must beat trilinear");
+        assert!(s16 < s2, "shader x16 ({s16}) must beat shader x2 ({s2})");
+        assert_clean(&device);
+    }
 }

@@ -27,31 +27,27 @@
 //! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
 //! - `--frames 50` for steadier medians on a busy machine.
 
-use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
 
 use clap::Parser;
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::lesson::{self, save_png, write_text, ReportArgs};
 use parvo::measure::metrics::{flip_mean, psnr_db};
 use parvo::measure::plot::{self, PlotSpec, Series};
 use parvo::measure::stats::median;
 use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, area_reference, FilterMode, MipChain};
-use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
-
-#[allow(dead_code)] // only the blit loop and its upload are used here
-#[path = "06_mipmaps.rs"]
-mod lesson06;
+use parvo::texture::{self, blit_chain};
+use parvo::{vk, Device, GpuTimer, Result, Sampler, SamplerDesc};
 
 /// Speed against error of every filtering configuration, and of mip generation.
 #[derive(Parser, Debug)]
 #[command(about = "Report: filtering speed against error, and mip generation")]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
+    common: ReportArgs,
     /// Image width in pixels.
     #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(64..=4096))]
     width: u32,
@@ -110,28 +106,17 @@ struct Row {
     family: &'static str,
 }
 
-fn write_file(path: &Path, text: &str) -> Result<()> {
-    let mut f = std::fs::File::create(path).map_err(|source| Error::Io {
-        action: "cannot create",
-        path: path.into(),
-        source,
-    })?;
-    f.write_all(text.as_bytes()).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
 fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> {
     let size = (args.width, args.height);
     let tex = plane_texture(256);
     let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
     let image =
-        lesson06::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
+        texture::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
     let scene = PlaneScene::new(device, &image, size, PlaneCamera::CLASSIC)?;
-    println!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
+    eprintln!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
     let t0 = Instant::now();
     let truth = ground_truth(&PlaneCamera::CLASSIC, &tex, size);
-    println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
+    eprintln!("  done in {:.1} s", t0.elapsed().as_secs_f64());
     save_png(&dir.join("ground_truth.png"), &truth)?;
     let all = configs();
     let samplers: Vec<Arc<Sampler>> = all
@@ -149,10 +134,10 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
                 times[k].push(ms);
             }
         }
-        print!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
-        let _ = std::io::stdout().flush();
+        // Progress on stderr (a carriage return rewrites the line), so stdout stays the table.
+        eprint!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
     }
-    println!();
+    eprintln!();
     let mut rows = Vec::new();
     for (i, c) in all.iter().enumerate() {
         scene.frame(&sets[i], c.shading)?;
@@ -191,8 +176,8 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
             &format!("{},{:.4},{:.5},{:.3}\n", r.name.split(' ').next().unwrap_or(&r.name), r.gpu_ms, r.flip, r.psnr);
         md += &format!("| {} | {:.2} | {:.4} | {:.2} |\n", r.name, r.gpu_ms, r.flip, r.psnr);
     }
-    write_file(&dir.join("filtering.csv"), &csv)?;
-    write_file(&dir.join("filtering.md"), &md)?;
+    write_text(&dir.join("filtering.csv"), &csv)?;
+    write_text(&dir.join("filtering.md"), &md)?;
     let series: Vec<Series> = FAMILIES
         .iter()
         .map(|&f| Series {
@@ -264,9 +249,9 @@ fn mipgen(
     let (w, h) = img.dimensions();
     let extent = [w, h, 1];
     let format = vk::Format::R8G8B8A8_SRGB;
-    println!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
-    // GPU blit chain (lesson 06's loop), timed with timestamps around the loop alone.
-    let image = lesson06::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
+    eprintln!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
+    // GPU blit chain (the loop lesson 06 teaches), timed with timestamps around the loop alone.
+    let image = blit_chain::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
     let timer = GpuTimer::new(device, "blit chain timer")?;
     let mut times = Vec::new();
     for frame in 0..WARMUP + args.frames {
@@ -285,7 +270,7 @@ fn mipgen(
                 ),
             );
             timer.start(cmd);
-            lesson06::record_blit_chain(device, cmd, &image);
+            blit_chain::record_blit_chain(device, cmd, &image);
             timer.stop(cmd);
             Ok(())
         })?;
@@ -361,9 +346,8 @@ fn mipgen(
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let dir = args.common.out.join("report");
-    parvo::lesson::create_parent(&dir.join("filtering.csv"))?;
-    filtering(&device, &args, &dir)?;
+    let dir = &args.common.out;
+    filtering(&device, &args, dir)?;
     let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
     let (mut md, mut series) = (String::new(), Vec::new());
     // An odd-sized image (where the blit chain's single bilinear tap loses texels) and a
@@ -373,8 +357,8 @@ fn run(args: Args) -> Result<()> {
         mipgen(&device, &args, &img, &mut csv, &mut md, &mut series)?;
         md += "\n";
     }
-    write_file(&dir.join("mipgen.csv"), &csv)?;
-    write_file(&dir.join("mipgen.md"), &md)?;
+    write_text(&dir.join("mipgen.csv"), &csv)?;
+    write_text(&dir.join("mipgen.md"), &md)?;
     let spec = PlotSpec {
         title: "Mip generation: error of each level",
         x_label: "mip level",

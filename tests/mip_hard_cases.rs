@@ -1,37 +1,13 @@
 //! Mip chains at their hard cases: the slide's non-square chain, odd and one-texel-wide
 //! sizes down to the last level, a one-texel bright column through an odd-width chain, and
-//! an sRGB checker that must average in linear light. The GPU blit chain is lesson 06's loop.
+//! an sRGB checker that must average in linear light. The GPU blit chain is
+//! `parvo::texture::blit_chain`, the loop lesson 06 teaches; the slide's 256×64 chain is
+//! tested beside lesson 06.
 
-mod common;
-
-#[allow(dead_code)] // the lesson's `main` and CLI are not used here
-#[path = "../samples/06_mipmaps.rs"]
-mod lesson06;
-
-use common::{assert_clean, lavapipe};
+use parvo::measure::screenshot::{assert_clean, lavapipe};
+use parvo::texture::blit_chain;
 use parvo::texture::mip_chain::{self, area_reference, level_extents, FilterMode, MipChain, MipLevel};
 use parvo::vk;
-
-/// The slide's example: 256×64 has 9 levels, each dimension halving and clamped at 1, and the
-/// GPU chain of lesson 06 has exactly those levels (read back level by level).
-#[test]
-fn slide_chain_has_nine_levels_on_the_gpu() {
-    let expected = [[256, 64], [128, 32], [64, 16], [32, 8], [16, 4], [8, 2], [4, 1], [2, 1], [1, 1]];
-    let sizes: Vec<[u32; 2]> = level_extents(256, 64, 1).iter().map(|e| [e[0], e[1]]).collect();
-    assert_eq!(sizes, expected);
-    let device = lavapipe();
-    let chain = lesson06::slide_chain(&device).unwrap();
-    let gpu: Vec<[u32; 2]> = chain.iter().map(|(w, h, _)| [*w, *h]).collect();
-    assert_eq!(gpu, expected);
-    for (w, h, bytes) in &chain {
-        assert_eq!(bytes.len() as u32, w * h * 4, "level {w}x{h}");
-    }
-    // One third more memory (a little less, because the small levels round down).
-    let m = mip_chain::memory(256, 64, 1, 4);
-    assert_eq!(m.base_bytes, 65536);
-    assert!((m.ratio() - 4.0 / 3.0).abs() < 1e-3, "ratio {}", m.ratio());
-    assert_clean(&device);
-}
 
 /// Odd and one-texel-wide chains reach 1×1 with the right sizes; the exact filter keeps the
 /// mean in every level and its 1×1 level equals the f64 area reference; the GPU blit chain
@@ -74,7 +50,7 @@ fn odd_and_thin_chains_are_right_to_the_last_level() {
         // The GPU chain: same levels, and a constant texture stays exactly constant.
         let constant: Vec<u8> = (0..w * h).flat_map(|_| [200u8, 100, 50, 255]).collect();
         let image =
-            lesson06::upload_with_blits(&device, "thin", &constant, (w, h), vk::Format::R8G8B8A8_UNORM).unwrap();
+            blit_chain::upload_with_blits(&device, "thin", &constant, (w, h), vk::Format::R8G8B8A8_UNORM).unwrap();
         assert_eq!(image.desc.mip_levels as usize, expected.len());
         for (l, e) in expected.iter().enumerate() {
             let bytes =
@@ -108,7 +84,7 @@ fn bright_column_keeps_its_true_weight() {
     // A float format, so the blit's result is not rounded to 8 bits and the miss is its own.
     let format = vk::Format::R32G32B32A32_SFLOAT;
     let bytes: Vec<u8> = level0.iter().flat_map(|t| t.iter().flat_map(|c| c.to_le_bytes())).collect();
-    let image = lesson06::upload_with_blits(&device, "bright column", &bytes, (w, h), format).unwrap();
+    let image = blit_chain::upload_with_blits(&device, "bright column", &bytes, (w, h), format).unwrap();
     let mut worst_blit: f64 = 0.0;
     println!("level  size     exact   blit");
     for (l, level) in chain.levels.iter().enumerate() {
@@ -144,7 +120,7 @@ fn srgb_checker_averages_to_187_or_188() {
     println!("exact filter in linear light: code {}; averaging sRGB codes: {}", codes(&right)[0], codes(&wrong)[0]);
 
     let device = lavapipe();
-    let image = lesson06::upload_with_blits(&device, "checker", &level0, (n, n), vk::Format::R8G8B8A8_SRGB).unwrap();
+    let image = blit_chain::upload_with_blits(&device, "checker", &level0, (n, n), vk::Format::R8G8B8A8_SRGB).unwrap();
     let blit = mip_chain::read_level(&device, &image, 1, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL).unwrap();
     assert!(codes(&blit).iter().all(|&c| c == 187 || c == 188), "sRGB blit: {:?}", &codes(&blit)[..6]);
     println!("lavapipe sRGB blit: code {}", codes(&blit)[0]);

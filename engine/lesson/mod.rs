@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::instance::Validation;
 
 /// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
 #[derive(Clone, Debug, clap::Args)]
@@ -25,6 +26,32 @@ impl CommonArgs {
     /// Opens the chosen device (validation on whenever the layer is installed).
     pub fn open_device(&self) -> Result<Arc<Device>> {
         Device::new(&DeviceConfig { device: self.device.clone(), ..Default::default() })
+    }
+}
+
+/// Options every report program (`samples/report_*.rs`, `make report`) accepts: the same
+/// device choice as a lesson, and a folder for its CSV, Markdown and plots.
+#[derive(Clone, Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
+    /// Default: the PARVO_DEVICE environment variable, else the best device found.
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub device: Option<String>,
+    /// Folder the tables, CSV files and plots are written to.
+    #[arg(long, default_value = "out/report", value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+impl ReportArgs {
+    /// Opens the chosen device with validation off unless `PARVO_VALIDATION` says otherwise:
+    /// reports time the driver, and the layer's own work would be timed with it.
+    pub fn open_device(&self) -> Result<Arc<Device>> {
+        let validation = match std::env::var("PARVO_VALIDATION").as_deref() {
+            Ok("1") => Some(Validation::Required),
+            Ok(_) => None,
+            Err(_) => Some(Validation::Off),
+        };
+        Device::new(&DeviceConfig { device: self.device.clone(), validation, ..Default::default() })
     }
 }
 

@@ -117,7 +117,10 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
             .map_err(|e| fail(e.to_string()))?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
+    std::fs::rename(&tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Io { action: "cannot write", path: path.into(), source }
+    })?;
+    eprintln!("wrote {}", path.display());
     Ok(())
 }

@@ -16,8 +16,9 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::Result;
-use crate::texture::mip_chain::{linear_to_srgb, srgb_to_linear};
+use crate::texture::mip_chain::{linear_to_srgb, srgb_to_linear, FilterMode, MipChain};
 use crate::texture::reference_sampler::{supersample_pixel, RefImage};
+use crate::texture::{self, blit_chain, MipGen};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::Image;
@@ -201,6 +202,20 @@ impl PlaneScene {
     /// Renders once and returns the image.
     pub fn render(&self, sampler: &Arc<Sampler>, shading: Shading) -> Result<image::RgbaImage> {
         Ok(self.render_timed(sampler, shading, 0, 1)?.0)
+    }
+}
+
+/// The plane's texture on the GPU: [`plane_texture`]`(256)` as `R8G8B8A8_SRGB` with its full
+/// mip chain, made by GPU blits or by the exact CPU area filter in linear light.
+pub fn plane_texture_image(device: &Arc<Device>, mipgen: MipGen) -> Result<Arc<Image>> {
+    let tex = plane_texture(256);
+    let format = vk::Format::R8G8B8A8_SRGB;
+    match mipgen {
+        MipGen::Blit => blit_chain::upload_with_blits(device, "plane texture", tex.as_raw(), tex.dimensions(), format),
+        MipGen::Exact => {
+            let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
+            texture::upload_levels(device, "plane texture", &chain.to_bytes(), tex.dimensions(), format)
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 //! chains and their exact CPU filter ([`mip_chain`]), and a CPU reference sampler that
 //! follows Vulkan's filtering equations ([`reference_sampler`]).
 
+pub mod blit_chain;
 pub mod mip_chain;
 pub mod reference_sampler;
 
@@ -16,6 +17,17 @@ use crate::texture::mip_chain::{FilterMode, MipChain};
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::{texel_size, Image, ImageDesc};
+
+/// How a texture's mip chain is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum MipGen {
+    /// GPU blits, each level from the one above ([`blit_chain`]): fast, but inexact for odd
+    /// sizes.
+    Blit,
+    /// The exact area filter on the CPU ([`mip_chain::MipChain`]), in linear light for sRGB.
+    Exact,
+}
 
 /// Reads and decodes an image file, with errors that name the file.
 fn decode(path: &Path) -> Result<image::DynamicImage> {
@@ -188,4 +200,21 @@ pub fn upload_with_mips(
         ..ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED | extra_usage)
     };
     Ok((upload(device, desc, &levels)?, ms))
+}
+
+/// Uploads a 2D chain made on the CPU, level 0 first (every level given). The image is
+/// sampled and also a transfer source, so its levels can be read back.
+pub fn upload_levels(
+    device: &Arc<Device>,
+    name: &str,
+    levels: &[Vec<u8>],
+    (width, height): (u32, u32),
+    format: vk::Format,
+) -> Result<Arc<Image>> {
+    let desc = ImageDesc {
+        mip_levels: levels.len() as u32,
+        ..ImageDesc::new_2d(name, width, height, format, vk::ImageUsageFlags::TRANSFER_SRC)
+    };
+    let slices: Vec<&[u8]> = levels.iter().map(|l| l.as_slice()).collect();
+    upload(device, desc, &slices)
 }
