@@ -25,6 +25,8 @@
 //!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
 //!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
 //!
+//! The two paths, naive and fixed, are `parvo::scenes::uv_precision` (read it with this
+//! lesson: `naive` and `fixed` are three lines each); they live in the engine because
 //! `make report` (the `report_texcoords` program) measures both paths for every k from 0 to
 //! 16 and writes `out/report/uv_precision.csv` and a plot.
 //!
@@ -38,10 +40,9 @@ use std::sync::Arc;
 
 use clap::Parser;
 use glam::Mat3;
-use parvo::geometry::uv_projection::reduce_offset;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::scenes::textured_quad::{quad, QuadRenderer, QuadVertex};
-use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
+use parvo::scenes::textured_quad::{quad, QuadRenderer};
+use parvo::scenes::uv_precision::{PrecisionScene, FRACTION, PRECISION_SIZE};
 use parvo::{texture, vk, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 03: tiling, address modes, and float precision far from the origin.
@@ -59,7 +60,7 @@ struct Args {
 /// has a period that divides 64 in both directions, so copies join without a seam. With
 /// `lighting_gradient` the tile gets a left-to-right brightness ramp, like a photo lit from
 /// one side: the right edge no longer matches the left and every join shows.
-pub fn brick_tile(lighting_gradient: bool) -> image::RgbaImage {
+fn brick_tile(lighting_gradient: bool) -> image::RgbaImage {
     image::RgbaImage::from_fn(64, 64, |x, y| {
         let row = y / 16;
         let shifted = (x + if row % 2 == 1 { 16 } else { 0 }) % 64;
@@ -75,7 +76,7 @@ pub fn brick_tile(lighting_gradient: bool) -> image::RgbaImage {
 
 /// A 32×32 texture that is easy to follow through the address modes: a blue-to-yellow ramp
 /// in u, darker in v, with a white square in the top-left corner.
-pub fn marker_texture() -> image::RgbaImage {
+fn marker_texture() -> image::RgbaImage {
     image::RgbaImage::from_fn(32, 32, |x, y| {
         if x < 8 && y < 8 {
             return image::Rgba([255, 255, 255, 255]);
@@ -87,14 +88,8 @@ pub fn marker_texture() -> image::RgbaImage {
     })
 }
 
-/// A `size`×`size` texture of pseudo-random texels (for the precision test: every texel
-/// differs from its neighbours, so any shift in u changes the bilinear result).
-pub fn noise_tile(size: u32) -> image::RgbaImage {
-    lesson::noise_texture(size, size, 0x27D4_EB2F)
-}
-
 /// Draws `tex` over the whole `size`×`size` target with UVs from `uv0` to `uv1`.
-pub fn draw_full(
+fn draw_full(
     device: &Arc<Device>,
     tex: &image::RgbaImage,
     sampler: SamplerDesc,
@@ -109,7 +104,7 @@ pub fn draw_full(
 }
 
 /// The seamless and the seamed wallpaper, each tiled `repeats`×`repeats` times.
-pub fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image::RgbaImage> {
+fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image::RgbaImage> {
     let r = repeats as f32;
     let sampler = SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT);
     let seamless = draw_full(device, &brick_tile(false), sampler, [0.0, 0.0], [r, r], size)?;
@@ -120,7 +115,7 @@ pub fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image:
 /// The address modes, in the order of the picture. MIRROR_CLAMP_TO_EDGE needs the
 /// `samplerMirrorClampToEdge` feature (core in Vulkan 1.2, optional); where a device lacks
 /// it, the picture has four panels.
-pub fn address_mode_list(device: &Device) -> Vec<vk::SamplerAddressMode> {
+fn address_mode_list(device: &Device) -> Vec<vk::SamplerAddressMode> {
     let mut modes = vec![
         vk::SamplerAddressMode::REPEAT,
         vk::SamplerAddressMode::MIRRORED_REPEAT,
@@ -134,7 +129,7 @@ pub fn address_mode_list(device: &Device) -> Vec<vk::SamplerAddressMode> {
 }
 
 /// The address modes on UVs from −1 to 2 (the texture itself sits in the middle ninth).
-pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
+fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
     let tex = marker_texture();
     let mut panels = Vec::new();
     for mode in address_mode_list(device) {
@@ -146,55 +141,8 @@ pub fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage
     Ok(grid(&panels.iter().collect::<Vec<_>>(), panels.len()))
 }
 
-/// Target size of the precision scene. Not a power of two on purpose: with 256 pixels the
-/// pixel centres (x + 0.5)/256 are multiples of 1/512, which float32 stores exactly up to
-/// offsets of 2^14 (where its spacing reaches 1/512), hiding most of the rounding a real
-/// scene suffers.
-pub const PRECISION_SIZE: u32 = 250;
-
-/// The fractional offset added to every power of two, so the fixed path is not trivially 0.
-pub const FRACTION: f64 = 0.37;
-
-/// The precision experiment: a 16×16 noise tile, bilinear, shown once across a
-/// `size`×`size` target, with `offset` added to u and v.
-pub struct PrecisionScene {
-    renderer: QuadRenderer,
-}
-
-impl PrecisionScene {
-    /// Uploads the tile and prepares the renderer.
-    pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
-        let texture = texture::upload_rgba8(device, "noise tile", &noise_tile(16), vk::Format::R8G8B8A8_UNORM)?;
-        let sampler = Sampler::new(device, "repeat", SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT))?;
-        Ok(PrecisionScene { renderer: QuadRenderer::new(device, &texture, &sampler, (size, size))? })
-    }
-
-    /// Naive: the offset goes into the float32 vertex UVs as it is.
-    pub fn naive(&self, offset: f64) -> Result<image::RgbaImage> {
-        let o = offset as f32;
-        self.draw([o, o], [o + 1.0, o + 1.0])
-    }
-
-    /// Fixed: in f64, drop the integer part first (REPEAT makes the result identical), then
-    /// convert what is left, a number in [0, 1), to float32 with all its bits sub-texel.
-    pub fn fixed(&self, offset: f64) -> Result<image::RgbaImage> {
-        let o = reduce_offset(offset);
-        self.draw([o, o], [o + 1.0, o + 1.0])
-    }
-
-    fn draw(&self, uv0: [f32; 2], uv1: [f32; 2]) -> Result<image::RgbaImage> {
-        let q: [QuadVertex; 4] = quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1);
-        Ok(self.renderer.draw(&[q], Mat3::IDENTITY)?.0)
-    }
-}
-
-/// Largest per-channel difference between two images of the same size, in 8-bit levels.
-pub fn max_abs_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
-    a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
-}
-
 /// |a − b| per channel, multiplied by 8 so that an error of a few levels becomes visible.
-pub fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
+fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
     image::RgbaImage::from_fn(a.width(), a.height(), |x, y| {
         let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
         let d = |i: usize| p[i].abs_diff(q[i]).saturating_mul(8);
@@ -202,75 +150,9 @@ pub fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image
     })
 }
 
-/// One row of the precision table.
-#[derive(Clone, Copy, Debug)]
-pub struct PrecisionRow {
-    /// The exponent k of the offset 2^k + FRACTION.
-    pub k: u32,
-    /// Largest error of the naive path against the exact result, in 8-bit levels.
-    pub naive: f64,
-    /// Largest error of the fixed path against the exact result, in 8-bit levels.
-    pub fixed: f64,
-    /// Largest difference between the fixed path and the offset-free GPU image, in levels.
-    pub fixed_vs_origin: u8,
-}
-
-/// The largest error, in 8-bit levels against the exact result, that a path whose UVs have
-/// magnitude about 2^k can show, for a 16-texel tile on a device with `sub_texel_bits`.
-///
-/// float32 spacing at 2^k is 2^(k−23) in u, 16× that in texels. The vertex UV and the
-/// rasterizer's interpolation a0 + ∂a/∂x·x + ∂a/∂y·y round about four times, half a spacing
-/// each: up to 2 spacings. The sampler rounds the position to 1/2^bits of a texel: half a step
-/// per axis, one step for both. Neighbouring texels differ by at most 255 levels. The filtered
-/// value may be rounded to 8 bits (lavapipe does) and so is the output: 0.5 + 0.5.
-/// Together: 255·(2·spacing + 2^−bits) + 1. The fixed path's UVs stay below 2, so its bound
-/// is that of k = 0: about 2 levels, all of it the sampler's own rounding.
-pub fn predicted_bound(k: u32, sub_texel_bits: u32) -> f64 {
-    let spacing_texels = 2f64.powi(k as i32 - 23) * 16.0;
-    255.0 * (2.0 * spacing_texels + 2f64.powi(-(sub_texel_bits as i32))) + 1.0
-}
-
-/// Largest difference, in 8-bit levels, between `img` and the exact bilinear result at the
-/// offset: Vulkan's filtering equations in f64 on the CPU (`parvo::texture::reference_sampler`, no
-/// rounding), at every pixel centre, the coordinate computed in f64 too.
-pub fn error_vs_exact(img: &image::RgbaImage, tile: &image::RgbaImage, offset: f64) -> f64 {
-    let reference = RefImage::from_unorm8(2, [tile.width(), tile.height(), 1], &[tile.as_raw().clone()]);
-    let sampler = ReferenceSampler::new(SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT));
-    let (w, h) = img.dimensions();
-    let (dx, dy) = ([1.0 / f64::from(w), 0.0, 0.0], [0.0, 1.0 / f64::from(h), 0.0]);
-    let mut worst = 0.0f64;
-    for (x, y, p) in img.enumerate_pixels() {
-        let coord = [offset + (f64::from(x) + 0.5) / f64::from(w), offset + (f64::from(y) + 0.5) / f64::from(h), 0.0];
-        let exact = sampler.sample(&reference, coord, dx, dy);
-        for c in 0..3 {
-            worst = worst.max((f64::from(p[c]) - 255.0 * exact[c]).abs());
-        }
-    }
-    worst
-}
-
-/// Measures both paths for offsets 2^k + FRACTION, k in `ks`, against the exact result, and
-/// the fixed path against the GPU image at FRACTION itself.
-pub fn precision_table(scene: &PrecisionScene, ks: &[u32]) -> Result<Vec<PrecisionRow>> {
-    let tile = noise_tile(16);
-    let origin = scene.naive(FRACTION)?;
-    ks.iter()
-        .map(|&k| {
-            let offset = f64::from(1u32 << k) + FRACTION;
-            let (naive, fixed) = (scene.naive(offset)?, scene.fixed(offset)?);
-            Ok(PrecisionRow {
-                k,
-                naive: error_vs_exact(&naive, &tile, offset),
-                fixed: error_vs_exact(&fixed, &tile, offset),
-                fixed_vs_origin: max_abs_diff(&origin, &fixed),
-            })
-        })
-        .collect()
-}
-
 /// The precision picture: for k = 0, 10, 14, 16, the naive image, its error ×8, and the
 /// fixed path's error ×8, each a 96×96 crop (about 6×6 texels, enough to see the staircase).
-pub fn precision_picture(scene: &PrecisionScene) -> Result<image::RgbaImage> {
+fn precision_picture(scene: &PrecisionScene) -> Result<image::RgbaImage> {
     let shown = [0u32, 10, 14, 16];
     let truth = scene.naive(FRACTION)?;
     let (mut images, mut naive_err, mut fixed_err) = (Vec::new(), Vec::new(), Vec::new());
@@ -301,4 +183,143 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 03: tiling seams, address modes, and float precision of large UV offsets.
+
+    use super::*;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::scenes::uv_precision::{precision_table, predicted_bound};
+    use parvo::{vk, SamplerDesc};
+
+    /// Flat-colour bricks and ramps: identical run to run on one machine; a mean FLIP of 0.01
+    /// leaves room for other CPUs' rounding, while a wrong address mode changes whole panels
+    /// (mean > 0.1). The percentile bound catches a single wrong panel corner.
+    const T: Thresholds = Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) };
+
+    #[test]
+    fn screenshots() {
+        let device = lavapipe();
+        check_screenshot("03_tiling_wallpaper", &wallpaper(&device, 4, 256).unwrap(), T);
+        check_screenshot("03_tiling_address_modes", &address_modes(&device, 96).unwrap(), T);
+        let scene = PrecisionScene::new(&device, PRECISION_SIZE).unwrap();
+        check_screenshot("03_tiling_precision", &precision_picture(&scene).unwrap(), T);
+        assert_clean(&device);
+    }
+
+    /// Mean absolute colour jump between pixel columns x−1 and x of an image.
+    fn column_jump(img: &image::RgbaImage, x: u32) -> f64 {
+        let total: u32 = (0..img.height())
+            .map(|y| {
+                (0..3).map(|c| u32::from(img.get_pixel(x - 1, y)[c].abs_diff(img.get_pixel(x, y)[c]))).sum::<u32>()
+            })
+            .sum();
+        f64::from(total) / f64::from(img.height() * 3)
+    }
+
+    /// With the seamless tile a join looks like any other column boundary; with the unevenly
+    /// lit tile it is a visible step. 256 pixels for 4 repeats: one texel per pixel.
+    #[test]
+    fn seamless_tile_has_no_seam_and_seamed_tile_has_one() {
+        let device = lavapipe();
+        let sampler = SamplerDesc::NEAREST.with_address(vk::SamplerAddressMode::REPEAT);
+        for (seamed, name) in [(false, "seamless"), (true, "seamed")] {
+            let img = draw_full(&device, &brick_tile(seamed), sampler, [0.0, 0.0], [4.0, 4.0], 256).unwrap();
+            // Exactly periodic: tile copies are identical pixel for pixel.
+            for x in 0..64 {
+                for y in 0..256 {
+                    assert_eq!(img.get_pixel(x, y), img.get_pixel(x + 128, y), "{name}: copies differ at {x},{y}");
+                }
+            }
+            let joins: f64 = [64, 128, 192].iter().map(|&x| column_jump(&img, x)).sum::<f64>() / 3.0;
+            let inside: f64 = (40..56).map(|x| column_jump(&img, x)).sum::<f64>() / 16.0;
+            if seamed {
+                assert!(joins > 60.0 && joins > 10.0 * inside, "{name}: join step {joins:.1}, inside {inside:.1}");
+            } else {
+                assert!(joins < 40.0, "{name}: join step {joins:.1} (inside {inside:.1})");
+            }
+        }
+        assert_clean(&device);
+    }
+
+    /// REPEAT keeps the fraction, MIRRORED_REPEAT mirrors odd copies, CLAMP_TO_EDGE repeats the
+    /// edge texel, CLAMP_TO_BORDER returns the border colour: checked on exact texels.
+    #[test]
+    fn address_modes_follow_the_spec() {
+        let device = lavapipe();
+        let tex = marker_texture();
+        // 96 pixels for u in [−1, 2]: 32 pixels per unit, one pixel per texel.
+        let draw = |mode| {
+            let s =
+                SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST.with_address(mode) };
+            draw_full(&device, &tex, s, [-1.0, -1.0], [2.0, 2.0], 96).unwrap()
+        };
+        let texel = |x: u32, y: u32| *tex.get_pixel(x, y);
+        let repeat = draw(vk::SamplerAddressMode::REPEAT);
+        let mirror = draw(vk::SamplerAddressMode::MIRRORED_REPEAT);
+        let clamp = draw(vk::SamplerAddressMode::CLAMP_TO_EDGE);
+        let border = draw(vk::SamplerAddressMode::CLAMP_TO_BORDER);
+        assert!(device.mirror_clamp_supported, "lavapipe offers samplerMirrorClampToEdge");
+        let mirror_clamp = draw(vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE);
+        for (px, py) in [(5u32, 40u32), (20, 70), (90, 3)] {
+            // Pixel p shows u = p/32 − 1 (+ half a texel): texel coordinate p − 32, wrapped.
+            let (u, v) = (px as i32 - 32, py as i32 - 32);
+            let wrap = |t: i32| t.rem_euclid(32) as u32;
+            let mirror_of = |t: i32| {
+                let m = t.rem_euclid(64);
+                if m < 32 {
+                    m as u32
+                } else {
+                    (63 - m) as u32
+                }
+            };
+            let clamp_of = |t: i32| t.clamp(0, 31) as u32;
+            // The spec: clamp(mirror(t), 0, size − 1), with mirror(t) = t ≥ 0 ? t : −(1 + t).
+            let mirror_clamp_of = |t: i32| (if t >= 0 { t } else { -(1 + t) }).clamp(0, 31) as u32;
+            assert_eq!(*repeat.get_pixel(px, py), texel(wrap(u), wrap(v)), "repeat at {px},{py}");
+            assert_eq!(*mirror.get_pixel(px, py), texel(mirror_of(u), mirror_of(v)), "mirror at {px},{py}");
+            assert_eq!(*clamp.get_pixel(px, py), texel(clamp_of(u), clamp_of(v)), "clamp at {px},{py}");
+            assert_eq!(
+                *mirror_clamp.get_pixel(px, py),
+                texel(mirror_clamp_of(u), mirror_clamp_of(v)),
+                "mirror clamp at {px},{py}"
+            );
+            let inside = (0..32).contains(&u) && (0..32).contains(&v);
+            let expected = if inside { texel(u as u32, v as u32) } else { image::Rgba([0, 0, 0, 255]) };
+            assert_eq!(*border.get_pixel(px, py), expected, "border at {px},{py}");
+        }
+        assert_clean(&device);
+    }
+
+    /// Against the exact result (Vulkan's bilinear equations in f64, coordinates in f64), the
+    /// naive float32 path's error grows with the offset and stays inside the predicted bound; the
+    /// f64-reduced path stays within the bound of an offset-free UV (the sampler's own rounding)
+    /// at every offset, and it is identical to the offset-free GPU image.
+    #[test]
+    fn large_offsets_lose_precision_unless_reduced_in_f64() {
+        let device = lavapipe();
+        let scene = PrecisionScene::new(&device, PRECISION_SIZE).unwrap();
+        let bits = device.limits().sub_texel_precision_bits;
+        let rows = precision_table(&scene, &[0, 4, 10, 13, 14, 15, 16]).unwrap();
+        for r in &rows {
+            let bound = predicted_bound(r.k, bits);
+            assert!(r.naive <= bound, "k={}: naive error {:.2} above the predicted {bound:.2}", r.k, r.naive);
+            let fixed_bound = predicted_bound(0, bits);
+            assert!(
+                r.fixed <= fixed_bound,
+                "k={}: the fixed path is off by {:.2} (bound {fixed_bound:.2})",
+                r.k,
+                r.fixed
+            );
+            assert_eq!(r.fixed_vs_origin, 0, "k={}: the fixed path changed the picture", r.k);
+        }
+        let at = |k| rows.iter().find(|r| r.k == k).map(|r| r.naive).unwrap();
+        assert!(at(16) >= 16.0, "at 2^16 float32 keeps 1/8 texel: expected a visible error, got {}", at(16));
+        assert!(at(16) > 2.0 * at(14) && at(14) > at(10), "the error must grow: {rows:?}");
+        // The exact reference is not blind: the naive error at 2^16 is far above the fixed one.
+        assert!(at(16) > 8.0 * rows[0].fixed.max(1.0));
+        assert_clean(&device);
+    }
 }

@@ -18,6 +18,10 @@
 //! 8 bits (lavapipe does), which together cost about one 8-bit level (at most 1.5). This
 //! lesson measures that against the exact 16-tap version and the continuous kernel in f64.
 //!
+//! The five filters are written in `shaders-glsl/bicubic.frag` (one file, a variant per
+//! kernel); the Rust side that draws them, `parvo::scenes::magnifier`, is in the engine
+//! because the texture-coordinate report times the same filters.
+//!
 //! **Erratum:** the slide says bicubic filtering "uses 8 neighbours". 2D bicubic filtering
 //! reads a 4×4 neighbourhood: 16 texels (4 bilinear fetches for the B-spline).
 //!
@@ -34,10 +38,9 @@ use std::sync::Arc;
 
 use clap::Parser;
 use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::vulkan::commands::draw;
-use parvo::vulkan::shaders;
-use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image};
-use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
+use parvo::measure::bicubic::{bspline_reference, error_lsb};
+use parvo::scenes::magnifier::{test_card, Magnifier, Method};
+use parvo::{Device, Result};
 
 /// Lesson 08: nearest, bilinear and three bicubic filters on a strongly magnified texture.
 #[derive(Parser, Debug)]
@@ -50,187 +53,14 @@ struct Args {
     zoom: u32,
 }
 
-/// The filters this lesson compares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    /// The hardware's nearest filter.
-    Nearest,
-    /// The hardware's bilinear filter (4 texels).
-    Bilinear,
-    /// Exact cubic B-spline, 16 `texelFetch`es weighted in float.
-    BSpline16,
-    /// Cubic B-spline from 4 bilinear fetches.
-    BSpline4,
-    /// Exact Catmull–Rom, 16 `texelFetch`es.
-    CatmullRom16,
-}
-
-impl Method {
-    /// All methods, in the order of the lesson's picture.
-    pub const ALL: [Method; 5] =
-        [Method::Nearest, Method::Bilinear, Method::BSpline16, Method::BSpline4, Method::CatmullRom16];
-
-    /// The name used in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Nearest => "nearest",
-            Method::Bilinear => "bilinear",
-            Method::BSpline16 => "bspline_16tap",
-            Method::BSpline4 => "bspline_4fetch",
-            Method::CatmullRom16 => "catmullrom_16tap",
-        }
-    }
-
-    fn shader(self) -> &'static [u32] {
-        match self {
-            Method::Nearest | Method::Bilinear => shaders::BICUBIC_FRAG_HARDWARE,
-            Method::BSpline16 => shaders::BICUBIC_FRAG_BSPLINE16,
-            Method::BSpline4 => shaders::BICUBIC_FRAG_BSPLINE4,
-            Method::CatmullRom16 => shaders::BICUBIC_FRAG_CATMULLROM16,
-        }
-    }
-}
-
-/// A 16×16 test texture with what filters struggle with: a hard-edged white disk, a
-/// one-texel diagonal line, and a smooth colour ramp along the bottom rows.
-pub fn test_card() -> image::RgbaImage {
-    image::RgbaImage::from_fn(16, 16, |x, y| {
-        let (fx, fy) = (x as f32 + 0.5, y as f32 + 0.5);
-        if y >= 12 {
-            let t = x as f32 / 15.0;
-            return image::Rgba([(255.0 * t) as u8, 90, (255.0 * (1.0 - t)) as u8, 255]);
-        }
-        if (fx - 5.0).powi(2) + (fy - 6.0).powi(2) < 12.0 {
-            return image::Rgba([255, 255, 255, 255]);
-        }
-        if x == y + 2 && x >= 9 {
-            return image::Rgba([250, 200, 40, 255]);
-        }
-        image::Rgba([20, 30, 70, 255])
-    })
-}
-
-/// Renders magnified views of one texture into a float target.
-pub struct Magnifier {
-    target: OffscreenTarget,
-    pipelines: Vec<GraphicsPipeline>,
-    nearest: DescriptorSet,
-    linear: DescriptorSet,
-    texture: Arc<Image>,
-    device: Arc<Device>,
-}
-
-impl Magnifier {
-    /// Uploads `tex` and prepares a `width`×`height` float target.
-    pub fn new(device: &Arc<Device>, tex: &image::RgbaImage, (width, height): (u32, u32)) -> Result<Self> {
-        // UNORM: filtering happens on the stored values, so the CPU reference can use them too.
-        let texture = texture::upload_rgba8(device, "bicubic test card", tex, vk::Format::R8G8B8A8_UNORM)?;
-        let nearest_s = Sampler::new(device, "nearest", SamplerDesc::NEAREST)?;
-        let linear_s = Sampler::new(device, "linear", SamplerDesc::LINEAR)?;
-        let set = |name, s: &Arc<Sampler>| DescriptorSet::new(device, name, &[Binding::fragment_texture(&texture, s)]);
-        let nearest = set("nearest set", &nearest_s)?;
-        let linear = set("linear set", &linear_s)?;
-        // A float target: the accuracy comparison must not be hidden by 8-bit rounding.
-        let target =
-            OffscreenTarget::new(device, "bicubic target", width, height, vk::Format::R32G32B32A32_SFLOAT, false)?;
-        // One pipeline per method, made once (pipeline creation compiles the shader).
-        let pipelines = Method::ALL
-            .iter()
-            .map(|m| {
-                GraphicsPipeline::new(
-                    device,
-                    &GraphicsDesc {
-                        set_layouts: &[linear.layout],
-                        ..GraphicsDesc::new(m.name(), shaders::FULLSCREEN_VERT, m.shader(), target.color.desc.format)
-                    },
-                )
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Magnifier { target, pipelines, nearest, linear, texture, device: device.clone() })
-    }
-
-    /// Draws the whole texture over the whole target with `method`, `repeats` times in one
-    /// pass (to time it), and returns RGBA floats and the GPU milliseconds of the pass.
-    pub fn render(&self, method: Method, repeats: u32) -> Result<(Vec<f32>, f64)> {
-        let set = if method == Method::Nearest { &self.nearest } else { &self.linear };
-        // Both sets have the same layout (one texture), so every pipeline accepts either.
-        let pipeline = &self.pipelines[Method::ALL.iter().position(|&m| m == method).unwrap_or(0)];
-        let ms = self.target.render(method.name(), [0.0; 4], |cmd| {
-            pipeline.bind(cmd, Some(set.set));
-            for _ in 0..repeats.max(1) {
-                draw(&self.device, cmd, 3);
-            }
-            Ok(())
-        })?;
-        Ok((self.target.read_f32()?, ms))
-    }
-
-    /// The texture's size in texels.
-    pub fn texture_size(&self) -> (u32, u32) {
-        (self.texture.desc.extent.width, self.texture.desc.extent.height)
-    }
-}
-
-/// The cubic B-spline convolution of `tex` evaluated in f64 at every pixel centre of a
-/// `width`×`height` image (clamp to edge): the continuous kernel, the ground truth.
-pub fn bspline_reference(tex: &image::RgbaImage, (width, height): (u32, u32)) -> Vec<f64> {
-    let weights = |t: f64| {
-        let (t2, t3) = (t * t, t * t * t);
-        [
-            (1.0 - t).powi(3) / 6.0,
-            (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
-            (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
-            t3 / 6.0,
-        ]
-    };
-    let (tw, th) = (tex.width() as i64, tex.height() as i64);
-    let mut out = Vec::with_capacity((width * height * 4) as usize);
-    for y in 0..height {
-        for x in 0..width {
-            let px = (f64::from(x) + 0.5) / f64::from(width) * tw as f64 - 0.5;
-            let py = (f64::from(y) + 0.5) / f64::from(height) * th as f64 - 0.5;
-            let (ix, iy) = (px.floor() as i64, py.floor() as i64);
-            let (wx, wy) = (weights(px - px.floor()), weights(py - py.floor()));
-            let mut sum = [0.0f64; 4];
-            for (j, wyj) in wy.iter().enumerate() {
-                for (i, wxi) in wx.iter().enumerate() {
-                    let tx = (ix + i as i64 - 1).clamp(0, tw - 1) as u32;
-                    let ty = (iy + j as i64 - 1).clamp(0, th - 1) as u32;
-                    let p = tex.get_pixel(tx, ty);
-                    for (c, s) in sum.iter_mut().enumerate() {
-                        *s += wxi * wyj * f64::from(p[c]) / 255.0;
-                    }
-                }
-            }
-            out.extend_from_slice(&sum);
-        }
-    }
-    out
-}
-
-/// Largest and mean absolute difference of the RGB channels, in 8-bit levels (1 LSB = 1/255).
-pub fn error_lsb(a: &[f32], b: impl Fn(usize) -> f64) -> (f64, f64) {
-    let (mut max, mut sum, mut n) = (0.0f64, 0.0f64, 0usize);
-    for (i, &v) in a.iter().enumerate() {
-        if i % 4 == 3 {
-            continue; // alpha is 1 everywhere
-        }
-        let e = (f64::from(v) - b(i)).abs() * 255.0;
-        max = max.max(e);
-        sum += e;
-        n += 1;
-    }
-    (max, sum / n.max(1) as f64)
-}
-
 /// Converts float RGBA to an 8-bit image (rounded, clamped: Catmull–Rom's overshoot clips).
-pub fn to_rgba8(data: &[f32], (width, height): (u32, u32)) -> image::RgbaImage {
+fn to_rgba8(data: &[f32], (width, height): (u32, u32)) -> image::RgbaImage {
     let bytes = data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
     image::RgbaImage::from_raw(width, height, bytes).unwrap_or_default()
 }
 
 /// The lesson's picture: the five methods side by side.
-pub fn picture(device: &Arc<Device>, zoom: u32) -> Result<image::RgbaImage> {
+fn picture(device: &Arc<Device>, zoom: u32) -> Result<image::RgbaImage> {
     let card = test_card();
     let size = (card.width() * zoom, card.height() * zoom);
     let magnifier = Magnifier::new(device, &card, size)?;
@@ -259,4 +89,110 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args = Args::parse();
     lesson::main(|| run(args))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Lesson 08: bicubic filters against the continuous kernel and against each other.
+
+    use super::*;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+
+    /// The 4-fetch B-spline matches the exact 16-tap version within the bound the hardware's
+    /// filtering precision sets, and the 16-tap version matches the continuous kernel.
+    ///
+    /// Bound, two parts:
+    /// - Position: the sampler rounds each fetch position to 1/2^b of a texel (b =
+    ///   subTexelPrecisionBits), an error of at most 2^−(b+1) per axis. A bilinear result changes
+    ///   by at most (position error) × (largest neighbour difference, ≤ 1) per axis, so by
+    ///   2·2^−(b+1) = 2^−b of full scale: 255/256 ≈ 0.996 LSB of an 8-bit texture at b = 8.
+    /// - Result: a filtered UNORM8 value may be returned rounded to 8 bits (lavapipe does: every
+    ///   bilinear result is a multiple of 1/255, see `bilinear_results_are_rounded_to_8_bits`),
+    ///   up to 0.5 LSB per fetch.
+    ///
+    /// The four fetches are blended with weights that sum to 1, so the filter is off by at most
+    /// 255·2^−b + 0.5 ≈ 1.5 LSB at b = 8. (At 16× zoom lavapipe measures 0.98 LSB, at 64× 1.02:
+    /// more pixels, closer to the worst case.) The 16-tap filter only suffers float32 rounding.
+    #[test]
+    fn four_fetches_match_sixteen_taps_within_the_precision_bound() {
+        let device = lavapipe();
+        let card = test_card();
+        let size = (card.width() * 64, card.height() * 64);
+        let m = Magnifier::new(&device, &card, size).unwrap();
+        let exact = m.render(Method::BSpline16, 1).unwrap().0;
+        let four = m.render(Method::BSpline4, 1).unwrap().0;
+        let truth = bspline_reference(&card, size);
+
+        let bits = device.limits().sub_texel_precision_bits;
+        let bound = 255.0 * 2f64.powi(-(bits as i32)) + 0.5;
+        let (max4, mean4) = error_lsb(&four, |i| f64::from(exact[i]));
+        eprintln!("4-fetch vs 16-tap: max {max4:.3} LSB, mean {mean4:.4} LSB (bound {bound:.3} at {bits} bits)");
+        assert!(max4 <= bound + 0.01, "4-fetch B-spline off by {max4:.3} LSB, bound {bound:.3}");
+        let (max16, _) = error_lsb(&exact, |i| truth[i]);
+        assert!(max16 < 0.01, "16-tap B-spline off the continuous kernel by {max16} LSB");
+
+        // The comparison is not blind: bilinear filtering is far from the B-spline.
+        let bilinear = m.render(Method::Bilinear, 1).unwrap().0;
+        let (max_bl, _) = error_lsb(&bilinear, |i| truth[i]);
+        assert!(max_bl > 10.0, "bilinear is only {max_bl} LSB from the B-spline?");
+        assert_clean(&device);
+    }
+
+    /// The second part of the bound above, checked: lavapipe rounds bilinear results of an
+    /// 8-bit texture to 8 bits. (On a device that returns more bits this test fails and the bound
+    /// above still holds: it only assumes rounding *may* happen.)
+    #[test]
+    fn bilinear_results_are_rounded_to_8_bits() {
+        let device = lavapipe();
+        let card = test_card();
+        let m = Magnifier::new(&device, &card, (256, 256)).unwrap();
+        let data = m.render(Method::Bilinear, 1).unwrap().0;
+        let off_grid = data.iter().filter(|&&v| ((v * 255.0) - (v * 255.0).round()).abs() > 1e-3).count();
+        assert_eq!(off_grid, 0, "{off_grid} bilinear results are not multiples of 1/255");
+        assert_clean(&device);
+    }
+
+    /// On a black-to-white step, Catmull–Rom overshoots by the amount its kernel predicts and the
+    /// B-spline stays inside [0, 1].
+    #[test]
+    fn catmull_rom_overshoots_and_the_bspline_does_not() {
+        // Black texels up to 0, white from 1 on. Sampling at offset t past texel −1 reads texels
+        // −2, −1, 0 (black) and 1 (white, weight w3(t) = (t³ − t²)/2, negative): the response dips
+        // below 0 by max over t of −w3(t) = 2/27 ≈ 0.074 (at t = 2/3). By symmetry the white side
+        // rises above 1 by the same amount.
+        let w3 = |t: f64| 0.5 * (t * t * t - t * t);
+        let predicted = (0..10_000).map(|i| -w3(f64::from(i) / 10_000.0)).fold(f64::MIN, f64::max);
+        assert!((predicted - 0.074).abs() < 0.001, "Catmull–Rom overshoot {predicted}");
+
+        let device = lavapipe();
+        let step =
+            image::RgbaImage::from_fn(
+                8,
+                2,
+                |x, _| if x < 4 { image::Rgba([0, 0, 0, 255]) } else { image::Rgba([255; 4]) },
+            );
+        let m = Magnifier::new(&device, &step, (8 * 64, 2)).unwrap();
+        let red = |data: &[f32]| data.iter().step_by(4).copied().collect::<Vec<f32>>();
+        let catmull = red(&m.render(Method::CatmullRom16, 1).unwrap().0);
+        let bspline = red(&m.render(Method::BSpline16, 1).unwrap().0);
+        let over = catmull.iter().fold(f32::MIN, |a, &b| a.max(b)) - 1.0;
+        let under = -catmull.iter().fold(f32::MAX, |a, &b| a.min(b));
+        assert!((f64::from(over) - predicted).abs() < 0.003, "overshoot {over} vs predicted {predicted}");
+        assert!((f64::from(under) - predicted).abs() < 0.003, "undershoot {under} vs predicted {predicted}");
+        assert!(bspline.iter().all(|&v| (-1e-6..=1.0 + 1e-6).contains(&v)), "the B-spline left [0, 1]");
+        assert_clean(&device);
+    }
+
+    /// Smooth magnified panels; 0.01 mean FLIP absorbs other CPUs' rounding. Swapping two
+    /// filters (e.g. nearest for bilinear) scores far above it.
+    #[test]
+    fn screenshot() {
+        let device = lavapipe();
+        check_screenshot(
+            "08_bicubic",
+            &picture(&device, 8).unwrap(),
+            Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) },
+        );
+        assert_clean(&device);
+    }
 }

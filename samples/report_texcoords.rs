@@ -17,27 +17,18 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use clap::Parser;
-use parvo::lesson::{self, create_parent, CommonArgs};
+use parvo::lesson::{self, write_text, ReportArgs};
 use parvo::measure::plot::{write_png, PlotSpec, Series};
 use parvo::measure::stats::median;
-use parvo::{Device, DeviceConfig, Error, Result, Validation};
-
-#[allow(dead_code)]
-#[path = "02_projected_uvs.rs"]
-mod lesson02;
-#[allow(dead_code)]
-#[path = "03_tiling.rs"]
-mod lesson03;
-#[allow(dead_code)]
-#[path = "08_bicubic.rs"]
-mod lesson08;
+use parvo::scenes::uv_precision;
+use parvo::{Device, Result};
 
 /// Speed against error for texture coordinates and bicubic filtering.
 #[derive(Parser, Debug)]
 #[command(about = "Report: bicubic filters, UV precision and seam fixes (GPU ms and error)")]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
+    common: ReportArgs,
     /// Timed passes per configuration (after 3 warm-up passes).
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
@@ -51,15 +42,10 @@ fn time(frames: u32, mut pass: impl FnMut() -> Result<f64>) -> Result<f64> {
     Ok(median(&(0..frames).map(|_| pass()).collect::<Result<Vec<_>>>()?))
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
 fn bicubic(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut String) -> Result<()> {
-    use lesson08::{bspline_reference, error_lsb, Magnifier, Method};
-    let card = lesson08::test_card();
+    use parvo::measure::bicubic::{bspline_reference, error_lsb};
+    use parvo::scenes::magnifier::{test_card, Magnifier, Method};
+    let card = test_card();
     // 64× magnification to 1024×1024: one million pixels per pass, every one filtered.
     let size = (card.width() * 64, card.height() * 64);
     let m = Magnifier::new(device, &card, size)?;
@@ -87,7 +73,7 @@ fn bicubic(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut St
         points.push(Series { label: method.name().into(), points: vec![(ms, maxk.max(1e-3))], line: false });
     }
     let _ = writeln!(md, "\nThe error columns measure distance from the *B-spline*: Catmull–Rom and bilinear are other filters, so their \"error\" is how different they look, not a defect. The 4-fetch B-spline's distance from 16 taps is the cost of the hardware's sub-texel rounding.\n");
-    write(&dir.join("bicubic.csv"), &csv)?;
+    write_text(&dir.join("bicubic.csv"), &csv)?;
     write_png(
         &dir.join("bicubic.png"),
         &PlotSpec {
@@ -101,23 +87,23 @@ fn bicubic(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut St
     )
 }
 
-fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) -> Result<()> {
+fn precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) -> Result<()> {
     eprintln!("uv precision: offsets 2^0 .. 2^16 ...");
-    let scene = lesson03::PrecisionScene::new(device, lesson03::PRECISION_SIZE)?;
-    let rows = lesson03::precision_table(&scene, &(0..=16).collect::<Vec<_>>())?;
+    let scene = uv_precision::PrecisionScene::new(device, uv_precision::PRECISION_SIZE)?;
+    let rows = uv_precision::precision_table(&scene, &(0..=16).collect::<Vec<_>>())?;
     let bits = device.limits().sub_texel_precision_bits;
     let mut csv = String::from("offset,naive_error,fixed_error,predicted_bound,fixed_vs_origin\n");
     let _ = writeln!(md, "## Texture-coordinate precision (16-texel tile, offset 2^k + 0.37)\n");
     let _ = writeln!(md, "Errors in 8-bit levels against the exact bilinear result (f64 on the CPU).\n");
     let _ = writeln!(md, "| k | naive error | fixed error | predicted bound (naive) |\n| --- | --- | --- | --- |");
     for r in &rows {
-        let bound = lesson03::predicted_bound(r.k, bits);
-        let offset = f64::from(1u32 << r.k) + lesson03::FRACTION;
+        let bound = uv_precision::predicted_bound(r.k, bits);
+        let offset = f64::from(1u32 << r.k) + uv_precision::FRACTION;
         let _ = writeln!(csv, "{offset},{:.3},{:.3},{bound:.2},{}", r.naive, r.fixed, r.fixed_vs_origin);
         let _ = writeln!(md, "| {} | {:.2} | {:.2} | {bound:.1} |", r.k, r.naive, r.fixed);
     }
-    write(&dir.join("uv_precision.csv"), &csv)?;
-    let series = |label: &str, f: &dyn Fn(&lesson03::PrecisionRow) -> f64| Series {
+    write_text(&dir.join("uv_precision.csv"), &csv)?;
+    let series = |label: &str, f: &dyn Fn(&uv_precision::PrecisionRow) -> f64| Series {
         label: label.into(),
         points: rows.iter().map(|r| (f64::from(r.k), f(r))).collect(),
         line: true,
@@ -134,14 +120,14 @@ fn uv_precision(device: &std::sync::Arc<Device>, dir: &Path, md: &mut String) ->
         &[
             series("naive float32", &|r| r.naive),
             series("reduced in f64", &|r| r.fixed),
-            series("predicted bound (naive)", &|r| lesson03::predicted_bound(r.k, bits)),
+            series("predicted bound (naive)", &|r| uv_precision::predicted_bound(r.k, bits)),
         ],
     )
 }
 
 fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut String) -> Result<()> {
-    use lesson02::{level_of, PerPixel, ProjectionScene};
     use parvo::measure::lod_check::{seam_mask, wrong_lod_pixels};
+    use parvo::scenes::projection::{level_of, PerPixel, ProjectionScene};
     let size = 512;
     let scene = ProjectionScene::new(device, size)?;
     let mask = seam_mask(&scene.seam_camera(), size, size);
@@ -160,7 +146,7 @@ fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut Strin
         let _ = writeln!(md, "| {v:?} | {ms:.3} | {wrong} |");
         points.push(Series { label: format!("{v:?}"), points: vec![(ms, wrong as f64)], line: false });
     }
-    write(&dir.join("seam.csv"), &csv)?;
+    write_text(&dir.join("seam.csv"), &csv)?;
     write_png(
         &dir.join("seam.png"),
         &PlotSpec {
@@ -175,19 +161,14 @@ fn seam(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut Strin
 }
 
 fn run(args: Args) -> Result<()> {
-    let device = Device::new(&DeviceConfig {
-        device: args.common.device.clone(),
-        validation: Some(Validation::Off),
-        quiet: false,
-    })?;
-    let dir = args.common.out.join("report");
-    create_parent(&dir.join("texcoords.md"))?;
+    let device = args.common.open_device()?;
+    let dir = args.common.out.clone();
     let mut md = format!("# Texture coordinates and bicubic filtering on {}\n\n", device.name());
     bicubic(&device, &dir, args.frames, &mut md)?;
-    uv_precision(&device, &dir, &mut md)?;
+    precision(&device, &dir, &mut md)?;
     seam(&device, &dir, args.frames, &mut md)?;
     print!("{md}");
-    write(&dir.join("texcoords.md"), &md)?;
+    write_text(&dir.join("texcoords.md"), &md)?;
     lesson::finish(&device)
 }
 

@@ -1,6 +1,7 @@
 //! Measuring: image error metrics, plots, CPU ground truths and the checks that tests and
 //! reports share.
 
+pub mod bicubic;
 pub mod lod_check;
 pub mod metrics;
 pub mod normal_truth;

@@ -1,6 +1,12 @@
-//! Scenes that several programs draw: the tilted ground plane (lessons 06 and 07, the
-//! filtering report), one sphere draw (Task #6) and the textured quad (lesson 01 onwards).
+//! Scenes that several programs draw: a lesson and a report, or several lessons. Each is
+//! named after what it shows, and its module doc says which lesson teaches it:
+//! the projected-UV icosphere (lesson 02), the UV precision experiment (lesson 03), the
+//! magnifier with its bicubic filters (lesson 08), the tilted ground plane (lessons 06 and
+//! 07), one sphere draw (Task #6) and the textured quad (lessons 01 and 03).
 
+pub mod magnifier;
 pub mod plane;
+pub mod projection;
 pub mod sphere_pass;
 pub mod textured_quad;
+pub mod uv_precision;
