@@ -27,9 +27,9 @@ struct Options {
     /// Grey height map, equirectangular (north at the top, longitude −180° on the left).
     #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth/earth-topology.png"))]
     input: PathBuf,
-    /// Where to write the normal map.
-    #[arg(long, default_value = "out/earth_normal_map.png")]
-    output: PathBuf,
+    /// Folder to write the normal map into (as `<input name>_normal_map.png`).
+    #[arg(long, default_value = "out", value_name = "DIR")]
+    out: PathBuf,
     /// Metres per grey level (default: the Earth map, 248 = Everest's 8848 m).
     #[arg(long, default_value_t = normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)]
     metres_per_level: f64,
@@ -48,7 +48,8 @@ fn main() -> ExitCode {
         let heights = HeightMap::from_gray8(&grey, opts.metres_per_level)?;
         let relief = Relief { radius: opts.radius, exaggeration: opts.exaggeration };
         let map = NormalMap::from_height_map(&heights, &relief)?;
-        parvo::lesson::save_png(&opts.output, &map.to_rgba8())?;
+        let stem = opts.input.file_stem().map_or("height".into(), |s| s.to_string_lossy());
+        parvo::lesson::save_png(&opts.out.join(format!("{stem}_normal_map.png")), &map.to_rgba8())?;
         let steepest = map.normals.iter().map(|n| n.z.clamp(-1.0, 1.0).acos().to_degrees()).fold(0.0f32, f32::max);
         println!(
             "{}x{} texels, exaggeration {}: mean blue {:.4} (1 = every texel flat, code 255), steepest tilt {steepest:.1}°",

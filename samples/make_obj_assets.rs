@@ -3,7 +3,7 @@
 //! **Slides:** Part 3, Task #7 [Задача #7]: "load three objects: a cube, a sphere and a
 //! house". The course's original files are not available, so parvo writes its own, with
 //! their `.mtl` libraries and small procedural textures, and commits the output. A test
-//! (`tests/mesh_obj_assets.rs`) regenerates them and checks that the committed files are
+//! (at the bottom of this file) regenerates them and checks that the committed files are
 //! exactly what this program writes, so they never drift.
 //!
 //! What each file shows about OBJ:
@@ -25,15 +25,15 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// One generated file: its path under `assets/` and its content.
-pub struct Asset {
+struct Asset {
     /// Path relative to the assets folder, e.g. `textures/brick.png`.
-    pub name: &'static str,
+    name: &'static str,
     /// What the file holds.
-    pub content: Content,
+    content: Content,
 }
 
 /// The content of a generated file.
-pub enum Content {
+enum Content {
     /// OBJ or MTL text.
     Text(String),
     /// A texture.
@@ -41,7 +41,7 @@ pub enum Content {
 }
 
 /// Every asset file, in a fixed order.
-pub fn generate() -> Vec<Asset> {
+fn generate() -> Vec<Asset> {
     let text = |name, s| Asset { name, content: Content::Text(s) };
     let img = |name, i| Asset { name, content: Content::Image(i) };
     vec![
@@ -60,31 +60,29 @@ pub fn generate() -> Vec<Asset> {
     ]
 }
 
-#[allow(dead_code)] // the test includes this file for `generate` only
+/// Writes Task #7's meshes, materials and textures.
+#[derive(clap::Parser, Debug)]
+#[command(about = "Writes Task #7's cube, sphere and house (OBJ, MTL, textures) into assets/")]
+struct Args {
+    /// Folder to write into (default: the repository's `assets/`, found from the crate root).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
 fn main() -> std::process::ExitCode {
-    let mut out = PathBuf::from("assets");
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.as_slice() {
-        [] => {}
-        [flag, dir] if flag == "--out" => out = PathBuf::from(dir),
-        _ => {
-            eprintln!("usage: make_obj_assets [--out DIR]");
-            return std::process::ExitCode::FAILURE;
+    let args = <Args as clap::Parser>::parse();
+    parvo::lesson::main(|| {
+        let out = args.out.clone().unwrap_or_else(|| parvo::lesson::asset(""));
+        for asset in generate() {
+            let path = out.join(asset.name);
+            // Each file is written under a temporary name and renamed: never half a file.
+            match &asset.content {
+                Content::Text(s) => parvo::lesson::write_text(&path, s)?,
+                Content::Image(i) => parvo::lesson::save_png(&path, i)?,
+            }
         }
-    }
-    for asset in generate() {
-        let path = out.join(asset.name);
-        let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|_| match &asset.content {
-            Content::Text(s) => std::fs::write(&path, s),
-            Content::Image(i) => i.save(&path).map_err(std::io::Error::other),
-        });
-        if let Err(e) = written {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return std::process::ExitCode::FAILURE;
-        }
-        println!("wrote {}", path.display());
-    }
-    std::process::ExitCode::SUCCESS
+        Ok(())
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -520,4 +518,37 @@ fn globe_texture() -> image::RgbaImage {
         let shade = 1.0 - lat.abs() / 180.0;
         rgb((0.1 + k) * shade, (0.35 + k) * shade, (0.7 + k) * shade)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assets() -> PathBuf {
+        parvo::lesson::asset("")
+    }
+
+    /// The committed assets are exactly what `samples/make_obj_assets.rs` writes: text byte for
+    /// byte, textures texel for texel (PNG compression may differ between image versions).
+    #[test]
+    fn committed_assets_match_the_generator() {
+        for asset in generate() {
+            let path = assets().join(asset.name);
+            match asset.content {
+                Content::Text(text) => {
+                    let committed =
+                        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                    assert!(
+                        committed == text,
+                        "{} differs from the generator's output; run `cargo run --example make_obj_assets`",
+                        path.display()
+                    );
+                }
+                Content::Image(img) => {
+                    let committed = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
+                    assert!(committed == img, "{} differs from the generator's texture", path.display());
+                }
+            }
+        }
+    }
 }

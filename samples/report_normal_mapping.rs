@@ -20,38 +20,31 @@
 //! Validation is off here so the timings measure the driver, not the layer; the tests run
 //! the same code with validation on.
 
-#[allow(dead_code)]
-#[path = "task6_earth.rs"]
-mod task6;
-
 use std::fmt::Write as _;
-use std::path::Path;
 use std::process::ExitCode;
 
 use parvo::geometry::sphere::{SphereMesh, VertexLayout};
+use parvo::lesson::{write_text, ReportArgs};
 use parvo::measure::normal_truth;
 use parvo::measure::plot::{write_png, PlotSpec, Series};
+use parvo::measure::stats::median;
+use parvo::scenes::earth::{load_textures, render_diffuse, render_normals, EarthView};
 use parvo::shading::tangent_frames::TangentFrame;
-use parvo::{vk, Device, DeviceConfig, Error, Result, Validation};
+use parvo::vk;
 
 /// Frames thrown away before timing (the first pays for shader compilation in the driver).
 const WARM_UP: usize = 5;
 /// Frames timed; the median is reported (robust against a scheduler hiccup on a CPU driver).
 const TIMED: usize = 20;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn timed(times: &[f64]) -> f64 {
-    median(times[WARM_UP..].to_vec())
+    median(&times[WARM_UP..])
 }
 
 /// The view of the accuracy measurements: 512×512, centred on (1,1,1)/√3, which in the
 /// Earth's local axes is latitude asin(1/√3) = 35.26° N, longitude 45° E (Iraq and Iran).
-pub fn accuracy_view() -> task6::Options {
-    let mut opts = task6::Options::defaults();
+fn accuracy_view() -> EarthView {
+    let mut opts = EarthView::DEFAULT;
     opts.width = 512;
     opts.height = 512;
     opts.view_lat = (1.0f64 / 3f64.sqrt()).asin().to_degrees();
@@ -59,35 +52,23 @@ pub fn accuracy_view() -> task6::Options {
     opts
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
 /// Speed against error for normal mapping.
 #[derive(clap::Parser, Debug)]
 #[command(about = "Report: tangent frames against the analytic truth, per-vertex against per-pixel lighting")]
 struct Args {
     #[command(flatten)]
-    common: parvo::lesson::CommonArgs,
+    common: ReportArgs,
 }
 
 fn main() -> ExitCode {
     let args = <Args as clap::Parser>::parse();
     parvo::lesson::main(|| {
-        let device = Device::new(&DeviceConfig {
-            device: args.common.device.clone(),
-            validation: Some(Validation::Off),
-            ..Default::default()
-        })?;
-        let dir_buf = args.common.out.join("report");
-        let dir = dir_buf.as_path();
-        parvo::lesson::create_parent(&dir.join("tangent_frames.csv"))?;
+        let device = args.common.open_device()?;
+        let dir = args.common.out.as_path();
 
         // ---- Tangent frames: speed and accuracy --------------------------------------------
         let opts = accuracy_view();
-        let textures = task6::load_textures(&device, &opts)?;
+        let textures = load_textures(&device, &opts)?;
         let truth = normal_truth::reference_normals(&opts.view(), &textures.normal_map_rgba);
         let on_mesh =
             normal_truth::reference_normals_on_mesh(&opts.view(), opts.earth_segments()?, &textures.normal_map_rgba)?;
@@ -99,7 +80,7 @@ fn main() -> ExitCode {
         let _ = writeln!(frame_only, "mesh_sampling,{:.3},{:.3},{:.3},0", m.mean_deg, m.p95_deg, m.max_deg);
         println!("{:<12} {:>8} {:>9} {:>8} {:>8} {:>5}", "variant", "gpu_ms", "mean_deg", "p95_deg", "max_deg", "nan");
         for frame in TangentFrame::ALL {
-            let (normals, times) = task6::render_normals(&device, &opts, &textures, frame, WARM_UP + TIMED)?;
+            let (normals, times) = render_normals(&device, &opts, &textures, frame, WARM_UP + TIMED)?;
             let s = normal_truth::compare_normals(&normals, &truth);
             let f = normal_truth::compare_normals(&normals, &on_mesh);
             let _ = writeln!(
@@ -130,8 +111,8 @@ fn main() -> ExitCode {
                 s.nan_pixels
             );
         }
-        write(&dir.join("tangent_frames.csv"), &csv)?;
-        write(&dir.join("tangent_frames_vs_mesh.csv"), &frame_only)?;
+        write_text(&dir.join("tangent_frames.csv"), &csv)?;
+        write_text(&dir.join("tangent_frames_vs_mesh.csv"), &frame_only)?;
         print!("{frame_only}");
 
         // The mesh's share falls with the square of the segment count (the flat triangles'
@@ -141,14 +122,14 @@ fn main() -> ExitCode {
         for segments in [opts.earth_segments()?, 128, 256, 512] {
             let mut o = opts.clone();
             o.segments = Some(segments);
-            let (normals, _) = task6::render_normals(&device, &o, &textures, TangentFrame::Analytic, 1)?;
+            let (normals, _) = render_normals(&device, &o, &textures, TangentFrame::Analytic, 1)?;
             let s = normal_truth::compare_normals(&normals, &truth);
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let _ = writeln!(conv, "{segments},{triangles},{:.3},{:.3},{:.3}", s.mean_deg, s.p95_deg, s.max_deg);
             conv_mean.push((f64::from(triangles), s.mean_deg));
             conv_p95.push((f64::from(triangles), s.p95_deg));
         }
-        write(&dir.join("tangent_frames_tessellation.csv"), &conv)?;
+        write_text(&dir.join("tangent_frames_tessellation.csv"), &conv)?;
         write_png(
             &dir.join("tangent_frames_tessellation.png"),
             &PlotSpec {
@@ -167,7 +148,7 @@ fn main() -> ExitCode {
         drop(textures);
 
         // ---- Lighting: per vertex against per pixel ------------------------------------------
-        let mut opts = task6::Options::defaults();
+        let mut opts = EarthView::DEFAULT;
         opts.width = 512;
         opts.height = 512;
         let truth = normal_truth::reference_diffuse(&opts.view(), opts.light());
@@ -181,8 +162,7 @@ fn main() -> ExitCode {
             let triangles = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count();
             let mut row = format!("{segments},{triangles}");
             for per_vertex in [true, false] {
-                let (target, times) =
-                    task6::render_diffuse(&device, &opts, segments, per_vertex, measure, WARM_UP + TIMED)?;
+                let (target, times) = render_diffuse(&device, &opts, segments, per_vertex, measure, WARM_UP + TIMED)?;
                 let (mean, max) = normal_truth::compare_diffuse(&target.read_f32()?, &truth);
                 let _ = write!(row, ",{:.3},{mean:.5},{max:.5}", timed(&times));
                 let errors = if per_vertex { &mut vertex_err } else { &mut pixel_err };
@@ -192,7 +172,7 @@ fn main() -> ExitCode {
             csv.push_str(&row);
             csv.push('\n');
         }
-        write(&dir.join("lighting.csv"), &csv)?;
+        write_text(&dir.join("lighting.csv"), &csv)?;
         write_png(
             &dir.join("lighting.png"),
             &PlotSpec {

@@ -30,6 +30,13 @@
 //! `--frame slide` shows it (the shader then calls the slide's `calcNormalFromNormalMap`,
 //! compiled as written). `docs/normal_mapping.md` has the measurements (`parvo::measure::normal_truth`).
 //!
+//! **Where the code is.** The shaders, `shaders-glsl/earth.vert` and `earth.frag`, hold the
+//! slide's steps: per-vertex and per-pixel lighting, the normal-map decode and the five
+//! tangent frames (`include/tangent_frames.glsl`, the slide's own function in
+//! `include/normal_map_slide.glsl`). The Rust side, textures, uniforms and draws, is
+//! `parvo::scenes::earth` (`engine/scenes/earth.rs`): the normal-mapping report and the tests
+//! draw the same scene. The normal map is made by `parvo::shading::normal_map`.
+//!
 //! **Try this.**
 //! * `--frame slide`: the mountains are lit from the wrong side, differently in each place;
 //!   look at the Zagros and Caucasus near (35° N, 45° E), where the slide's frame is NaN.
@@ -40,380 +47,30 @@
 //!   near the limb break into noise (one pixel now covers about three colour texels at the
 //!   centre, and the bilinear filter reads only four of them).
 
-use std::path::Path;
 use std::process::ExitCode;
-use std::sync::Arc;
 
 use clap::Parser;
-use glam::{DMat3, DVec3, Mat4, Vec3};
-use parvo::geometry::camera::Camera;
 use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
 use parvo::lesson::{self, CommonArgs};
-use parvo::measure::normal_truth::SphereView;
-use parvo::scenes::sphere_pass::SpherePass;
-use parvo::shading::normal_map::{self, HeightMap, NormalMap, Relief};
-use parvo::shading::tangent_frames::TangentFrame;
-use parvo::texture::upload_with_mips;
-use parvo::vulkan::shaders;
-use parvo::{vk, Device, FilterMode, Image, OffscreenTarget, Result, Sampler, SamplerDesc};
-
-/// The Earth textures, next to their provenance (`assets/earth/PROVENANCE.md`).
-pub const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/earth");
+use parvo::scenes::earth::{load_textures, render_stage, render_stage_a, EarthView, Output};
 
 /// Command-line options (every one has a default: `make run` passes none).
 #[derive(Parser, Clone, Debug)]
 #[command(about = "Task #6: the Earth with a normal map, in the slide's three steps")]
-pub struct Options {
+struct Args {
     /// Device and output folder.
     #[command(flatten)]
-    pub common: CommonArgs,
-    /// Image width in pixels (stage a is two images side by side).
-    #[arg(long, default_value_t = 800)]
-    pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 800)]
-    pub height: u32,
-    /// Latitude in degrees of the point of the Earth at the image centre.
-    #[arg(long, default_value_t = 18.0, allow_hyphen_values = true)]
-    pub view_lat: f64,
-    /// Longitude in degrees (east positive) of the point at the image centre.
-    #[arg(long, default_value_t = 80.0, allow_hyphen_values = true)]
-    pub view_lon: f64,
-    /// Distance of the eye from the Earth's centre, in Earth radii.
-    #[arg(long, default_value_t = 2.4)]
-    pub distance: f64,
-    /// Vertical field of view in degrees.
-    #[arg(long, default_value_t = 50.0)]
-    pub fov: f64,
-    /// Latitude in degrees of the sub-solar point (where the sun is overhead).
-    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
-    pub sun_lat: f64,
-    /// Longitude in degrees of the sub-solar point. 80° west of the view: a low sun from the
-    /// west over Tibet, so slopes facing it light up and the others fall into shade.
-    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
-    pub sun_lon: f64,
-    /// Vertical exaggeration of the relief (1 = true slopes).
-    #[arg(long, default_value_t = normal_map::DEFAULT_EXAGGERATION)]
-    pub exaggeration: f64,
-    /// Tangent frame: analytic, mikktspace, derivatives, stable_onb or slide.
-    #[arg(long, default_value = "analytic")]
-    pub frame: TangentFrame,
-    /// Segments of the coarse sphere of stage a.
-    #[arg(long, default_value_t = 12)]
-    pub lighting_segments: u32,
-    /// Segments of the Earth sphere; default: the fewest that keep its silhouette within
-    /// half a pixel of a true sphere at this size.
-    #[arg(long)]
-    pub segments: Option<u32>,
-    /// Strength of the sun's highlight on the oceans (0 = none).
-    #[arg(long, default_value_t = 0.35)]
-    pub specular: f32,
-    /// Sample the textures' level 0 only (bilinear), as before mipmaps: aliased coastlines.
-    #[arg(long = "no-mipmaps", action = clap::ArgAction::SetFalse)]
-    pub mipmaps: bool,
-}
-
-impl Options {
-    /// The options with every default, for tests and the report.
-    pub fn defaults() -> Self {
-        Options::parse_from(["task6_earth"])
-    }
-
-    /// The Earth's orientation: turn longitude `view_lon` to face +z (the camera), then tilt
-    /// latitude `view_lat` down to the centre. Rotations about y add to the longitude.
-    pub fn model(&self) -> DMat3 {
-        DMat3::from_rotation_x(self.view_lat.to_radians()) * DMat3::from_rotation_y(-self.view_lon.to_radians())
-    }
-
-    /// The camera on the +z axis looking at the Earth's centre, north up.
-    pub fn camera(&self) -> Camera {
-        Camera {
-            eye: Vec3::new(0.0, 0.0, self.distance as f32),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            fov_y: self.fov.to_radians() as f32,
-            aspect: self.width as f32 / self.height as f32,
-            near: 0.1,
-            far: (self.distance + 2.0) as f32,
-        }
-    }
-
-    /// The view the CPU truth (`parvo::measure::normal_truth`) is computed for: the GPU's camera,
-    /// model rotation and image size.
-    pub fn view(&self) -> SphereView {
-        SphereView { camera: self.camera(), model: self.model(), width: self.width, height: self.height }
-    }
-
-    /// World-space direction towards the sun: the sub-solar point, turned with the Earth.
-    pub fn light(&self) -> DVec3 {
-        self.model() * sphere::lat_lon_to_dir(self.sun_lat.to_radians(), self.sun_lon.to_radians())
-    }
-
-    /// The Earth sphere's segment count (see `--segments`).
-    pub fn earth_segments(&self) -> Result<u32> {
-        match self.segments {
-            Some(n) => Ok(n),
-            None => sphere::segments_for_view(self.distance, self.fov.to_radians(), f64::from(self.height), 0.5),
-        }
-    }
-}
-
-/// The uniform block of `shaders-glsl/include/earth_globals.glsl` (std140).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct Globals {
-    model: [f32; 16],
-    view_proj: [f32; 16],
-    normal_matrix: [f32; 16],
-    light_dir: [f32; 4],
-    camera_pos: [f32; 4],
-    /// Grey albedo, ambient, ocean specular strength, shininess.
-    material: [f32; 4],
-}
-
-impl Globals {
-    /// The block for `opts`, with grey `albedo` and `ambient` light.
-    pub fn new(opts: &Options, albedo: f32, ambient: f32) -> Self {
-        let model = Mat4::from_mat3(opts.model().as_mat3());
-        // The inverse transpose; for a pure rotation it equals the model matrix itself, but
-        // the general formula is the one to remember.
-        let normal_matrix = model.inverse().transpose();
-        let camera = opts.camera();
-        let l = opts.light().as_vec3();
-        Globals {
-            model: model.to_cols_array(),
-            view_proj: camera.view_proj().to_cols_array(),
-            normal_matrix: normal_matrix.to_cols_array(),
-            light_dir: [l.x, l.y, l.z, 0.0],
-            camera_pos: [camera.eye.x, camera.eye.y, camera.eye.z, 1.0],
-            // Shininess 60: a highlight a few degrees wide, like sunglint seen from orbit.
-            material: [albedo, ambient, opts.specular, 60.0],
-        }
-    }
-}
-
-/// The normal map (generated here from the height map) and the Earth textures on the GPU,
-/// each with its full mip chain.
-pub struct EarthTextures {
-    /// The tangent-space normal map, as generated.
-    pub normal_map: NormalMap,
-    /// The same, encoded to 8 bits: exactly what the GPU samples at mip level 0.
-    pub normal_map_rgba: image::RgbaImage,
-    /// CPU milliseconds spent building the three mip chains (not counting file decoding).
-    pub mip_ms: f64,
-    /// The normal map on the GPU (`R8G8B8A8_UNORM`, full mip chain).
-    pub normal_map_image: Arc<Image>,
-    /// The Blue Marble colour (`R8G8B8A8_SRGB`, full mip chain).
-    pub colour: Arc<Image>,
-    /// The water mask, 1 on the oceans (`R8G8B8A8_UNORM`, full mip chain).
-    pub water: Arc<Image>,
-    /// Trilinear: what the stage images use.
-    trilinear: Arc<Sampler>,
-    /// Bilinear on level 0 only: what the accuracy measurement (and `--no-mipmaps`) uses.
-    level0: Arc<Sampler>,
-}
-
-/// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
-/// the colour texture and the water mask, each with its mip chain.
-pub fn load_textures(device: &Arc<Device>, opts: &Options) -> Result<EarthTextures> {
-    let assets = Path::new(ASSETS);
-    let heights = parvo::texture::load_luma8(&assets.join("earth-topology.png"))?;
-    let heights = HeightMap::from_gray8(&heights, normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)?;
-    let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
-    let normal_map = NormalMap::from_height_map(&heights, &relief)?;
-    let normal_map_rgba = normal_map.to_rgba8();
-    // Each texture gets its full mip chain, built on the CPU by the exact area filter in the
-    // mode that suits its contents; level 0 goes up exactly as given. TRANSFER_SRC as well as
-    // SAMPLED, so the tests can read each level back and compare it with the CPU's chain.
-    let readable = vk::ImageUsageFlags::TRANSFER_SRC;
-    // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read. Its
-    // mips average the vectors and renormalise them (a plain average would shorten them).
-    let (normal_map_image, ms_n) = upload_with_mips(
-        device,
-        "earth normal map",
-        &normal_map_rgba,
-        vk::Format::R8G8B8A8_UNORM,
-        FilterMode::NormalMap,
-        readable,
-    )?;
-    let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg"))?;
-    // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting,
-    // and the mips are averaged in linear light too (sRGB codes averaged directly darken
-    // every coastline).
-    let (colour, ms_c) =
-        upload_with_mips(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb, readable)?;
-    let water = parvo::texture::load_rgba8(&assets.join("earth-water.png"))?;
-    // A mask is linear data: its mips are plain averages, so a coastal texel of a small mip
-    // is partly water, and the highlight fades out instead of flickering.
-    let (water, ms_w) =
-        upload_with_mips(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM, FilterMode::Unorm, readable)?;
-    // u repeats (the date line: texel 0 and texel W−1 are neighbours; the mesh duplicates the
-    // seam column, so u never jumps inside a triangle and the LOD stays continuous); v clamps
-    // (nothing lies beyond the poles in the image).
-    let address =
-        [vk::SamplerAddressMode::REPEAT, vk::SamplerAddressMode::CLAMP_TO_EDGE, vk::SamplerAddressMode::CLAMP_TO_EDGE];
-    // Trilinear: bilinear in the two levels nearest the pixel's footprint, blended. At 800
-    // px one pixel covers about 1.1 colour texels at the centre of the disc (so level 0 is
-    // needed there) and many more towards the limb, where the surface is foreshortened: there,
-    // without mips, the coastlines alias.
-    let trilinear =
-        Sampler::new(device, "earth trilinear", SamplerDesc { address, ..SamplerDesc::LINEAR_MIPMAP_LINEAR })?;
-    // max_lod 0: level 0 only, whatever the footprint.
-    let level0 = Sampler::new(device, "earth bilinear level 0", SamplerDesc { address, ..SamplerDesc::LINEAR })?;
-    Ok(EarthTextures {
-        normal_map,
-        normal_map_rgba,
-        mip_ms: ms_n + ms_c + ms_w,
-        normal_map_image,
-        colour,
-        water,
-        trilinear,
-        level0,
-    })
-}
-
-/// What an Earth render writes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Output {
-    /// Stage b: grey, normal-mapped.
-    Relief,
-    /// Stage c: the colour texture, normal-mapped, ocean highlight.
-    Earth,
-    /// The world-space normal as a float colour (accuracy measurements).
-    Normals,
-}
-
-/// The vertex shader, fragment shader and vertex layout for `frame` and `output`. Only the
-/// MikkTSpace variant carries a tangent per vertex.
-fn shaders_for(frame: TangentFrame, output: Output) -> (&'static [u32], &'static [u32], VertexLayout) {
-    use TangentFrame as F;
-    let frag = match (output, frame) {
-        (Output::Relief, F::Slide) => shaders::EARTH_FRAG_RELIEF_SLIDE,
-        (Output::Relief, F::StableOnb) => shaders::EARTH_FRAG_RELIEF_STABLE_ONB,
-        (Output::Relief, F::Analytic) => shaders::EARTH_FRAG_RELIEF_ANALYTIC,
-        (Output::Relief, F::MikkTSpace) => shaders::EARTH_FRAG_RELIEF_MIKKTSPACE,
-        (Output::Relief, F::Derivatives) => shaders::EARTH_FRAG_RELIEF_DERIVATIVES,
-        (Output::Earth, F::Slide) => shaders::EARTH_FRAG_EARTH_SLIDE,
-        (Output::Earth, F::StableOnb) => shaders::EARTH_FRAG_EARTH_STABLE_ONB,
-        (Output::Earth, F::Analytic) => shaders::EARTH_FRAG_EARTH_ANALYTIC,
-        (Output::Earth, F::MikkTSpace) => shaders::EARTH_FRAG_EARTH_MIKKTSPACE,
-        (Output::Earth, F::Derivatives) => shaders::EARTH_FRAG_EARTH_DERIVATIVES,
-        (Output::Normals, F::Slide) => shaders::EARTH_FRAG_NORMALS_SLIDE,
-        (Output::Normals, F::StableOnb) => shaders::EARTH_FRAG_NORMALS_STABLE_ONB,
-        (Output::Normals, F::Analytic) => shaders::EARTH_FRAG_NORMALS_ANALYTIC,
-        (Output::Normals, F::MikkTSpace) => shaders::EARTH_FRAG_NORMALS_MIKKTSPACE,
-        (Output::Normals, F::Derivatives) => shaders::EARTH_FRAG_NORMALS_DERIVATIVES,
-    };
-    // The fragment shader needs the position for the view vector (stage c) and for the
-    // derivative frame; the vertex shader passes it on only then.
-    let position = output == Output::Earth || frame == F::Derivatives;
-    let vert = match (frame, position) {
-        (F::MikkTSpace, false) => shaders::EARTH_VERT_MIKKTSPACE,
-        (F::MikkTSpace, true) => shaders::EARTH_VERT_MIKKTSPACE_POSITION,
-        (_, false) => shaders::EARTH_VERT_UV,
-        (_, true) => shaders::EARTH_VERT_UV_POSITION,
-    };
-    let layout = match frame {
-        F::MikkTSpace => VertexLayout::POSITION_NORMAL_UV_TANGENT,
-        _ => VertexLayout::POSITION_NORMAL_UV,
-    };
-    (vert, frag, layout)
-}
-
-/// Stage a's two spheres: per vertex (`per_vertex`) or per pixel, `segments` segments, into a
-/// target of `format`. Grey albedo 1 and no ambient in a float target give the diffuse term
-/// itself; returns the target (for readback) and the GPU milliseconds of each of `repeats`
-/// frames.
-pub fn render_diffuse(
-    device: &Arc<Device>,
-    opts: &Options,
-    segments: u32,
-    per_vertex: bool,
-    (albedo, ambient, format): (f32, f32, vk::Format),
-    repeats: usize,
-) -> Result<(OffscreenTarget, Vec<f64>)> {
-    let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?;
-    let shaders = if per_vertex {
-        (shaders::EARTH_VERT_GOURAUD, shaders::EARTH_FRAG_GOURAUD)
-    } else {
-        (shaders::EARTH_VERT_LIT, shaders::EARTH_FRAG_LIT_VERTEX_NORMAL)
-    };
-    let name = if per_vertex { "per-vertex sphere" } else { "per-pixel sphere" };
-    let globals = Globals::new(opts, albedo, ambient);
-    let pass = SpherePass::new(device, name, &mesh, shaders, &[], None, &globals, format)?;
-    let target = OffscreenTarget::new(device, name, opts.width, opts.height, format, false)?;
-    let times = (0..repeats.max(1)).map(|_| pass.render(&target, name)).collect::<Result<Vec<f64>>>()?;
-    Ok((target, times))
-}
-
-/// Stage a: per-vertex (left) and per-pixel (right) diffuse lighting of the coarse sphere.
-pub fn render_stage_a(device: &Arc<Device>, opts: &Options) -> Result<image::RgbaImage> {
-    // Albedo 0.8 (a light grey) and a faint ambient so the night side is not pure black.
-    let look = (0.8, 0.02, vk::Format::R8G8B8A8_SRGB);
-    let (left, _) = render_diffuse(device, opts, opts.lighting_segments, true, look, 1)?;
-    let (right, _) = render_diffuse(device, opts, opts.lighting_segments, false, look, 1)?;
-    let (left, right) = (left.read_rgba8()?, right.read_rgba8()?);
-    let mut both = image::RgbaImage::new(opts.width * 2, opts.height);
-    image::imageops::replace(&mut both, &left, 0, 0);
-    image::imageops::replace(&mut both, &right, i64::from(opts.width), 0);
-    Ok(both)
-}
-
-/// Renders the normal-mapped Earth sphere (`output`, tangent frame `frame`) `repeats` times;
-/// returns the target and the GPU milliseconds of each frame.
-pub fn render_earth_sphere(
-    device: &Arc<Device>,
-    opts: &Options,
-    textures: &EarthTextures,
-    frame: TangentFrame,
-    output: Output,
-    repeats: usize,
-) -> Result<(OffscreenTarget, Vec<f64>)> {
-    let (vert, frag, layout) = shaders_for(frame, output);
-    let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
-    let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, &textures.normal_map_image);
-    let (format, globals, images) = match output {
-        Output::Relief => (srgb, Globals::new(opts, 0.8, 0.02), vec![normals]),
-        Output::Earth => (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
-        Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
-    };
-    let name = format!("earth {output:?} {}", frame.name());
-    // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
-    // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
-    let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
-    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &images, Some(sampler), &globals, format)?;
-    let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
-    let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
-    Ok((target, times))
-}
-
-/// Stage b (relief) or c (Earth) as an image.
-pub fn render_stage(
-    device: &Arc<Device>,
-    opts: &Options,
-    textures: &EarthTextures,
-    output: Output,
-) -> Result<image::RgbaImage> {
-    render_earth_sphere(device, opts, textures, opts.frame, output, 1)?.0.read_rgba8()
-}
-
-/// The world-space normals the GPU computes with `frame` (RGBA32F; alpha 1 where the sphere
-/// covers the pixel) and the GPU milliseconds of each of `repeats` frames.
-pub fn render_normals(
-    device: &Arc<Device>,
-    opts: &Options,
-    textures: &EarthTextures,
-    frame: TangentFrame,
-    repeats: usize,
-) -> Result<(Vec<f32>, Vec<f64>)> {
-    let (target, times) = render_earth_sphere(device, opts, textures, frame, Output::Normals, repeats)?;
-    Ok((target.read_f32()?, times))
+    common: CommonArgs,
+    /// What is drawn: size, view, sun, relief, tangent frame.
+    #[command(flatten)]
+    view: EarthView,
 }
 
 fn main() -> ExitCode {
     lesson::main(|| {
-        let opts = Options::parse();
-        let device = opts.common.open_device()?;
+        let args = Args::parse();
+        let opts = &args.view;
+        let device = args.common.open_device()?;
         let segments = opts.earth_segments()?;
         let radius_px = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), f64::from(opts.height));
         println!(
@@ -422,9 +79,9 @@ fn main() -> ExitCode {
             sphere::silhouette_error_px(segments, opts.distance, opts.fov.to_radians(), f64::from(opts.height))
         );
 
-        lesson::save_png(&opts.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, &opts)?)?;
+        lesson::save_png(&args.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, opts)?)?;
 
-        let textures = load_textures(&device, &opts)?;
+        let textures = load_textures(&device, opts)?;
         println!(
             "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
             textures.normal_map.width,
@@ -437,13 +94,299 @@ fn main() -> ExitCode {
             textures.mip_ms,
             if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
         );
-        lesson::save_png(&opts.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
+        lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
         println!("tangent frame: {}", opts.frame.name());
-        let b = render_stage(&device, &opts, &textures, Output::Relief)?;
-        lesson::save_png(&opts.common.out.join("task6_earth_b_normal_map.png"), &b)?;
-        let c = render_stage(&device, &opts, &textures, Output::Earth)?;
-        lesson::save_png(&opts.common.out.join("task6_earth_c_earth.png"), &c)?;
+        let b = render_stage(&device, opts, &textures, Output::Relief)?;
+        lesson::save_png(&args.common.out.join("task6_earth_b_normal_map.png"), &b)?;
+        let c = render_stage(&device, opts, &textures, Output::Earth)?;
+        lesson::save_png(&args.common.out.join("task6_earth_c_earth.png"), &c)?;
         drop(textures);
         lesson::finish(&device)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    //! Task #6: screenshots of the three stages, the accuracy of each tangent frame against the
+    //! truth, and per-vertex against per-pixel lighting.
+
+    use super::*;
+    use glam::DVec3;
+    use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
+    use parvo::measure::normal_truth;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::scenes::earth::{render_diffuse, render_normals, ASSETS};
+    use parvo::shading::normal_map::uv_to_lat_lon;
+    use parvo::shading::tangent_frames::TangentFrame;
+    use parvo::vk;
+
+    /// Smooth shading and photographs: identical run to run on one machine. A mean FLIP of 0.02
+    /// leaves room for other CPUs' rounding in a few pixels; a wrong frame (relief lit from
+    /// another side) or a missing texture moves whole regions (mean > 0.05).
+    const T: Thresholds = Thresholds { mean: 0.02, percentile: Some((0.999, 0.5)) };
+
+    fn small(width: u32, height: u32) -> EarthView {
+        let mut opts = EarthView::DEFAULT;
+        opts.width = width;
+        opts.height = height;
+        opts
+    }
+
+    #[test]
+    fn screenshots_of_the_three_stages() {
+        let device = lavapipe();
+        let opts = small(256, 256);
+        check_screenshot("task6_earth_a_lighting", &render_stage_a(&device, &opts).unwrap(), T);
+        let textures = load_textures(&device, &opts).unwrap();
+        let b = render_stage(&device, &opts, &textures, Output::Relief).unwrap();
+        check_screenshot("task6_earth_b_normal_map", &b, T);
+        let c = render_stage(&device, &opts, &textures, Output::Earth).unwrap();
+        check_screenshot("task6_earth_c_earth", &c, T);
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Every texture goes up with its whole mip chain, level for level as the CPU built it, and
+    /// the normal map's small levels are renormalised (a plain average would shorten them).
+    #[test]
+    fn earth_textures_are_uploaded_with_full_mip_chains() {
+        use parvo::texture::mip_chain::{self, FilterMode, MipChain};
+        let device = lavapipe();
+        let opts = small(64, 64);
+        let textures = load_textures(&device, &opts).unwrap();
+        let assets = std::path::Path::new(ASSETS);
+        let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg")).unwrap();
+        let water = parvo::texture::load_rgba8(&assets.join("earth-water.png")).unwrap();
+        let cases = [
+            (&textures.normal_map_image, &textures.normal_map_rgba, FilterMode::NormalMap, 12),
+            (&textures.colour, &colour, FilterMode::Srgb, 13),
+            (&textures.water, &water, FilterMode::Unorm, 11),
+        ];
+        let read =
+            |image, level| mip_chain::read_level(&device, image, level, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
+        for (image, level0, mode, levels) in cases {
+            // 2048×1024: 12 levels; 4096×2048: 13; 1600×800: 11 (floor(log2(1600)) + 1).
+            assert_eq!(image.desc.mip_levels, levels, "{}", image.desc.name);
+            assert_eq!(read(image, 0).unwrap(), level0.as_raw().as_slice(), "{}: level 0", image.desc.name);
+            let chain = MipChain::build(level0.as_raw(), [level0.width(), level0.height(), 1], mode).unwrap();
+            for level in [3, levels - 1] {
+                let got = read(image, level).unwrap();
+                assert_eq!(got, chain.level_bytes(level as usize), "{}: level {level}", image.desc.name);
+            }
+        }
+        // Level 4 of the normal map (128×64, each texel the mean of 16×16): unit vectors to 8-bit
+        // precision. Rounding to the nearest code moves each decoded component by at most 1/255,
+        // so the length by at most √3/255 ≈ 0.0068; an unnormalised average of the steep
+        // mountain texels would be shorter by far more.
+        let level4 = read(&textures.normal_map_image, 4).unwrap();
+        let longest_miss = level4
+            .chunks_exact(4)
+            .map(|t| {
+                let n = glam::Vec3::new(t[0].into(), t[1].into(), t[2].into()) / 255.0 * 2.0 - glam::Vec3::ONE;
+                (n.length() - 1.0).abs()
+            })
+            .fold(0.0f32, f32::max);
+        assert!(
+            longest_miss <= 3f32.sqrt() / 255.0 + 1e-5,
+            "normal map level 4: a texel is {longest_miss} off unit length"
+        );
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Mipmapping is what removes the aliasing. A pixel's right value is the mean of the light
+    /// over its footprint; the reference estimates it with 16 samples per pixel (rendered at 4×
+    /// the size from level 0 only, so it owes nothing to the mip chains, each 4×4 block averaged
+    /// in linear light). Inside the disc (the hard-edged silhouette is the same problem for both
+    /// and is left out) the trilinear picture is clearly closer to it in linear light than the
+    /// picture that reads level 0 only.
+    ///
+    /// Measured on lavapipe at 256×256: RMS 0.0119 against 0.0185. A perceptual metric hardly
+    /// tells them apart (mean FLIP 0.0272 against 0.0275): trilinear filtering also blurs a
+    /// little more than the box, and FLIP counts blur about as it counts aliasing.
+    #[test]
+    fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
+        use parvo::texture::mip_chain::srgb_to_linear;
+        use parvo::{FilterMode, MipChain};
+        let device = lavapipe();
+        let opts = small(256, 256);
+        let textures = load_textures(&device, &opts).unwrap();
+        let render = |o: &EarthView| render_stage(&device, o, &textures, Output::Earth).unwrap();
+        let mipmapped = render(&opts);
+        let level0_only = render(&EarthView { mipmaps: false, ..opts.clone() });
+        let big = render(&EarthView { mipmaps: false, ..small(1024, 1024) });
+        // The exact area filter in linear light: level 2 of the big image's chain is its 4×4 mean.
+        let chain = MipChain::build(big.as_raw(), [1024, 1024, 1], FilterMode::Srgb).unwrap();
+        let supersampled = image::RgbaImage::from_raw(256, 256, chain.level_bytes(2)).unwrap();
+        // The disc less a 3-pixel ring at the silhouette (the camera looks at the Earth's centre).
+        let radius = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), 256.0) - 3.0;
+        let rms = |img: &image::RgbaImage| {
+            let (mut sum, mut n) = (0.0f64, 0usize);
+            for (x, y, px) in img.enumerate_pixels() {
+                if (f64::from(x) + 0.5 - 128.0).hypot(f64::from(y) + 0.5 - 128.0) < radius {
+                    let want = supersampled.get_pixel(x, y);
+                    for c in 0..3 {
+                        sum += f64::from(srgb_to_linear(px[c]) - srgb_to_linear(want[c])).powi(2);
+                        n += 1;
+                    }
+                }
+            }
+            assert!(n > 3 * 20_000, "only {n} channels compared");
+            (sum / n as f64).sqrt()
+        };
+        let (with, without) = (rms(&mipmapped), rms(&level0_only));
+        eprintln!(
+            "RMS (linear light) against 16 spp inside the disc: trilinear {with:.5}, level 0 only {without:.5}; mean FLIP {:.4} against {:.4}",
+            parvo::measure::metrics::flip_mean(&supersampled, &mipmapped),
+            parvo::measure::metrics::flip_mean(&supersampled, &level0_only)
+        );
+        // Measured ratio 0.64; 0.75 leaves room for other CPUs' rounding, and aliasing that came
+        // back (a chain not sampled, or a sampler with max_lod 0) gives a ratio of 1.
+        assert!(with < 0.75 * without, "trilinear {with} is not clearly closer than level 0 only {without}");
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// The largest angle between the interpolated vertex normal normalize(P) at a point P of a
+    /// flat triangle and the sphere's normal at P's interpolated uv: how far even a perfect frame
+    /// built from the interpolated normal can be rotated on this mesh.
+    fn normal_uv_mismatch_deg(segments: u32) -> f64 {
+        let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL_UV).unwrap();
+        let f = mesh.layout.floats() as usize;
+        let v = |i: u32| {
+            let s = &mesh.vertices[i as usize * f..];
+            (DVec3::new(s[0].into(), s[1].into(), s[2].into()), glam::DVec2::new(s[6].into(), s[7].into()))
+        };
+        let mut worst = 0.0f64;
+        for r in 0..mesh.rings {
+            for t in sphere::quad_triangles(segments, r, 0) {
+                let [(p0, t0), (p1, t1), (p2, t2)] = t.map(v);
+                for i in 0..=16 {
+                    for j in 0..=16 - i {
+                        let (a, b) = (f64::from(i) / 16.0, f64::from(j) / 16.0);
+                        let p = (p0 * (1.0 - a - b) + p1 * a + p2 * b).normalize();
+                        let uv = t0 * (1.0 - a - b) + t1 * a + t2 * b;
+                        let (lat, lon) = uv_to_lat_lon(uv.x, uv.y);
+                        worst = worst.max(p.angle_between(sphere::lat_lon_to_dir(lat, lon)));
+                    }
+                }
+            }
+        }
+        worst.to_degrees()
+    }
+
+    /// Each frame's world normals against the truth, in a view centred on the slide's singular
+    /// direction (1,1,1)/√3 (35.26° N, 45° E in the Earth's axes), facing the camera.
+    #[test]
+    fn tangent_frames_against_the_truth() {
+        let device = lavapipe();
+        let mut opts = small(192, 192);
+        opts.view_lat = (1.0f64 / 3f64.sqrt()).asin().to_degrees();
+        opts.view_lon = 45.0;
+        let segments = opts.earth_segments().unwrap();
+        let textures = load_textures(&device, &opts).unwrap();
+        let truth = normal_truth::reference_normals(&opts.view(), &textures.normal_map_rgba);
+        let on_mesh =
+            normal_truth::reference_normals_on_mesh(&opts.view(), segments, &textures.normal_map_rgba).unwrap();
+        let mesh_share = normal_truth::compare_references(&on_mesh, &truth);
+
+        // The bound for a frame that follows the UVs, against the truth as the mesh samples it:
+        // (1) the frame is built around the interpolated normal, which differs from the exact
+        // normal at the interpolated uv by at most `mismatch`; rotating a frame by an angle moves
+        // the mapped normal by at most that angle. (2) The GPU may filter 8-bit texels in 8-bit
+        // precision (lavapipe does, and the Vulkan spec allows it), so the filtered texel can be
+        // one code off in each component: 2/255 in x and in y, an angle of atan(√2·2/255) ≈ 0.64°.
+        let mismatch = normal_uv_mismatch_deg(segments);
+        let quantum = (2f64.sqrt() * 2.0 / 255.0).atan().to_degrees();
+        let frame_bound = mismatch + quantum;
+        // Against the truth itself the angles add (triangle inequality, pixel by pixel, so also
+        // for the means): the mesh's share, computed on the CPU, plus the frame's bound.
+        let truth_bound = mesh_share.mean_deg + frame_bound;
+
+        let mut stats = std::collections::HashMap::new();
+        for frame in TangentFrame::ALL {
+            let (normals, _) = render_normals(&device, &opts, &textures, frame, 1).unwrap();
+            let vs_truth = normal_truth::compare_normals(&normals, &truth);
+            let vs_mesh = normal_truth::compare_normals(&normals, &on_mesh);
+            eprintln!("{:<12} vs truth {vs_truth:?}\n{:<12} vs mesh  {vs_mesh:?}", frame.name(), "");
+            assert!(vs_truth.pixels > 20_000, "{}: only {} pixels compared", frame.name(), vs_truth.pixels);
+            if frame != TangentFrame::Slide {
+                assert_eq!(vs_truth.nan_pixels, 0, "{}: NaN pixels", frame.name());
+                assert!(vs_truth.max_deg.is_finite());
+            }
+            stats.insert(frame, (vs_truth, vs_mesh));
+        }
+        let (analytic, analytic_mesh) = stats[&TangentFrame::Analytic];
+        eprintln!("mesh share {mesh_share:?}; mismatch {mismatch:.3}°, quantum {quantum:.3}°");
+        // The lesson's default.
+        assert!(analytic.mean_deg < truth_bound, "analytic mean {} >= {truth_bound}", analytic.mean_deg);
+        for frame in [TangentFrame::Analytic, TangentFrame::MikkTSpace] {
+            let (_, m) = stats[&frame];
+            assert!(m.mean_deg < frame_bound, "{}: own error {} >= {frame_bound}", frame.name(), m.mean_deg);
+        }
+        // The derivative frame's T is the gradient of u over one flat triangle; it differs from
+        // the exact east by at most the triangle's angular size, 360°/segments.
+        let (_, d) = stats[&TangentFrame::Derivatives];
+        let facet = 360.0 / f64::from(segments);
+        assert!(
+            d.max_deg < facet + frame_bound,
+            "derivatives: own error up to {} >= {}",
+            d.max_deg,
+            facet + frame_bound
+        );
+        // Frames that ignore the UVs rotate the relief: many times the UV-following error.
+        for frame in [TangentFrame::Slide, TangentFrame::StableOnb] {
+            let (_, m) = stats[&frame];
+            assert!(m.mean_deg > 5.0 * analytic_mesh.mean_deg, "{}: {} is not clearly worse", frame.name(), m.mean_deg);
+        }
+        // Around the singular point the slide's frame spins through every angle.
+        assert!(stats[&TangentFrame::Slide].0.max_deg > 90.0);
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Per-vertex lighting is worse than per-pixel on a coarse sphere, and both converge to the
+    /// analytic answer as the sphere gets finer.
+    #[test]
+    fn per_pixel_lighting_beats_per_vertex_lighting() {
+        let device = lavapipe();
+        let opts = small(160, 160);
+        let truth = normal_truth::reference_diffuse(&opts.view(), opts.light());
+        let measure = (1.0, 0.0, vk::Format::R32G32B32A32_SFLOAT);
+        let err = |segments: u32, per_vertex: bool| {
+            let (target, _) = render_diffuse(&device, &opts, segments, per_vertex, measure, 1).unwrap();
+            normal_truth::compare_diffuse(&target.read_f32().unwrap(), &truth).0
+        };
+        let (v12, p12, v48) = (err(12, true), err(12, false), err(48, true));
+        eprintln!("mean |error|: per vertex 12 seg {v12:.5}, per pixel 12 seg {p12:.5}, per vertex 48 seg {v48:.5}");
+        assert!(v12 > 1.3 * p12, "per vertex {v12} vs per pixel {p12}");
+        // Halving the triangle size quarters the interpolation error (second order): 4× finer
+        // should give well over 4× less.
+        assert!(v48 < v12 / 4.0, "{v48} vs {v12}");
+        assert_clean(&device);
+    }
+
+    /// The Earth's normal map: mostly blue, tilted where the Himalaya are.
+    #[test]
+    fn earth_normal_map_is_blue_with_tilted_mountains() {
+        let grey = parvo::texture::load_luma8(&std::path::Path::new(ASSETS).join("earth-topology.png")).unwrap();
+        let heights = parvo::shading::normal_map::HeightMap::from_gray8(
+            &grey,
+            parvo::shading::normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL,
+        )
+        .unwrap();
+        let map = parvo::shading::normal_map::NormalMap::from_height_map(&heights, &Default::default()).unwrap();
+        assert!(map.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5 && n.z > 0.0));
+        let blue = map.mean_blue();
+        assert!(blue > 0.95 && blue < 1.0, "mean blue {blue}");
+        // Texel of (28° N, 87° E), Everest's neighbourhood: steep at 30× exaggeration.
+        let (col, row) = (((87.0 + 180.0) / 360.0 * 2048.0) as u32, ((90.0 - 28.0) / 180.0 * 1024.0) as u32);
+        let tilt = (row - 8..row + 8)
+            .flat_map(|r| (col - 8..col + 8).map(move |c| (c, r)))
+            .map(|(c, r)| map.at(c, r).z.acos().to_degrees())
+            .fold(0.0f32, f32::max);
+        assert!(tilt > 20.0, "Himalaya tilt {tilt}°");
+        // And the middle of the Pacific is flat.
+        assert_eq!(map.at(((-150.0 + 180.0) / 360.0 * 2048.0) as u32, 512).z, 1.0);
+    }
 }

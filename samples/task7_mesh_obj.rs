@@ -67,11 +67,11 @@ struct Args {
     height: u32,
 }
 
-/// The three files of Task #7.
-pub const ASSETS: [&str; 3] = ["assets/cube.obj", "assets/sphere.obj", "assets/house.obj"];
+/// The three files of Task #7, under the repository's `assets/`.
+const ASSETS: [&str; 3] = ["cube.obj", "sphere.obj", "house.obj"];
 
 /// Loads a file with `MeshObjFile` (the task's constructor, plus the crease option).
-pub fn load(path: &Path, crease_angle_degrees: f32) -> Result<MeshObjFile> {
+fn load(path: &Path, crease_angle_degrees: f32) -> Result<MeshObjFile> {
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees })
 }
@@ -92,7 +92,7 @@ fn json_string(s: &str) -> String {
 }
 
 /// One line of JSON with the statistics of `mesh`.
-pub fn info_json(mesh: &MeshObjFile) -> String {
+fn info_json(mesh: &MeshObjFile) -> String {
     let s = mesh.stats();
     let v = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
     format!(
@@ -120,7 +120,7 @@ pub fn info_json(mesh: &MeshObjFile) -> String {
 
 /// `--info`: a JSON line per file on stdout, an error per failing file on stderr.
 /// Returns whether every file loaded.
-pub fn print_info(files: &[PathBuf], crease: f32) -> bool {
+fn print_info(files: &[PathBuf], crease: f32) -> bool {
     let mut ok = true;
     for f in files {
         match load(f, crease) {
@@ -172,7 +172,7 @@ struct DrawMaterial {
 /// Where each mesh goes: centred, scaled so its largest side is 1.4 long (it then fits a
 /// slot even when turned), turned by `yaw` degrees about the vertical, and placed in slot
 /// `i` of `n` from left to right.
-pub fn model_matrix(mesh: &MeshObjFile, i: usize, n: usize, yaw: f32) -> Mat4 {
+fn model_matrix(mesh: &MeshObjFile, i: usize, n: usize, yaw: f32) -> Mat4 {
     let s = mesh.stats();
     let centre = (s.bounds_min + s.bounds_max) * 0.5;
     let radius = ((s.bounds_max - s.bounds_min).max_element() / 1.4).max(1e-6);
@@ -184,7 +184,7 @@ pub fn model_matrix(mesh: &MeshObjFile, i: usize, n: usize, yaw: f32) -> Mat4 {
 }
 
 /// Draws `meshes` side by side into a `width`×`height` image (see the module docs).
-pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u32, u32)) -> Result<image::RgbaImage> {
+fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u32, u32)) -> Result<image::RgbaImage> {
     let n = meshes.len().max(1);
     // The camera: 30° vertical field of view, far enough back that n unit spheres side by
     // side (2.3 apart) fit both across and up, looking slightly down.
@@ -338,7 +338,6 @@ fn print_stats(mesh: &MeshObjFile) {
     }
 }
 
-#[allow(dead_code)] // the screenshot test includes this file for `render` only
 fn main() -> ExitCode {
     let args = Args::parse();
     if !args.info.is_empty() {
@@ -350,7 +349,8 @@ fn main() -> ExitCode {
                 let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
                 (vec![f.clone()], format!("task7_mesh_obj_{stem}.png"))
             }
-            None => (ASSETS.iter().map(PathBuf::from).collect(), "task7_mesh_obj.png".into()),
+            // Found from the crate root, so the program runs from any folder.
+            None => (ASSETS.iter().map(|a| lesson::asset(a)).collect(), "task7_mesh_obj.png".into()),
         };
         let meshes = files.iter().map(|f| load(f, args.crease)).collect::<Result<Vec<_>>>()?;
         meshes.iter().for_each(print_stats);
@@ -360,4 +360,90 @@ fn main() -> ExitCode {
         save_png(&args.common.out.join(out_name), &img)?;
         lesson::finish(&device)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    //! Task #7: the screenshot of the three assets, `--info`'s JSON, and validation.
+
+    use super::*;
+    use std::path::{Path, PathBuf};
+
+    use parvo::measure::metrics::flip_mean;
+    use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::MeshObjFile;
+
+    fn root() -> &'static Path {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+    }
+
+    fn assets() -> Vec<MeshObjFile> {
+        ASSETS.iter().map(|a| load(&lesson::asset(a), 60.0).unwrap()).collect()
+    }
+
+    /// The lesson's picture at its default size.
+    ///
+    /// Threshold: lit, textured, trilinear-filtered meshes on lavapipe, byte-identical run to
+    /// run on one machine; other CPUs may differ by a few levels in a few pixels (REFERENCES.md),
+    /// which a mean FLIP of 0.02 allows. A missing object, a flipped texture or broken normals
+    /// change whole regions and give a mean above 0.05 (checked below with the objects swapped).
+    #[test]
+    fn screenshot() {
+        let device = lavapipe();
+        let meshes = assets();
+        let refs: Vec<&MeshObjFile> = meshes.iter().collect();
+        let img = render(&device, &refs, (1200, 450)).unwrap();
+        let t = Thresholds { mean: 0.02, percentile: Some((0.99, 0.3)) };
+        check_screenshot("task7_mesh_obj", &img, t);
+        // The threshold is not blind: the house and the cube swapped is far above it.
+        let swapped = [refs[2], refs[1], refs[0]];
+        let other = render(&device, &swapped, (1200, 450)).unwrap();
+        let m = flip_mean(&img, &other);
+        assert!(m > 3.0 * t.mean, "swapping two meshes scores only {m}");
+        assert_clean(&device);
+    }
+
+    /// Something is drawn where each mesh is, and the background stays where none is.
+    #[test]
+    fn each_mesh_covers_its_slot() {
+        let device = lavapipe();
+        let meshes = assets();
+        let refs: Vec<&MeshObjFile> = meshes.iter().collect();
+        let img = render(&device, &refs, (600, 225)).unwrap();
+        let background = *img.get_pixel(2, 2);
+        for x in [100, 300, 500] {
+            assert_ne!(*img.get_pixel(x, 112), background, "nothing drawn at x = {x}");
+        }
+        assert_eq!(*img.get_pixel(300, 5), background);
+        assert_clean(&device);
+    }
+
+    #[test]
+    fn info_json_has_the_counts() {
+        let m = load(&root().join("tests/obj/concave_l.obj"), 60.0).unwrap();
+        let line = info_json(&m);
+        for field in [
+            "\"positions\":6",
+            "\"texcoords\":0",
+            "\"normals\":0",
+            "\"vertices\":6",
+            "\"triangles\":4",
+            "\"objects\":1",
+            "\"warnings\":0",
+            "\"surface_area\":3,",
+        ] {
+            assert!(line.contains(field), "{field} missing in {line}");
+        }
+        assert!(!line.contains('\n'));
+        let cube = load(&root().join("assets/cube.obj"), 60.0).unwrap();
+        assert!(info_json(&cube).contains("\"vertices\":24,\"triangles\":12,\"objects\":1"));
+    }
+
+    #[test]
+    fn info_reports_failure_for_a_bad_file() {
+        let good = root().join("tests/obj/quad_lf.obj");
+        assert!(print_info(std::slice::from_ref(&good), 60.0));
+        let bad: Vec<PathBuf> = vec![good, root().join("tests/obj/bad/nan.obj")];
+        assert!(!print_info(&bad, 60.0));
+    }
 }

@@ -1,8 +1,6 @@
 //! Engine foundations: validation really counts mistakes, bad input gives clear errors.
 
-mod common;
-
-use common::{assert_clean, lavapipe};
+use parvo::measure::screenshot::{assert_clean, lavapipe};
 use parvo::{texture, vk, Device, DeviceConfig, Error, OffscreenTarget, Sampler, SamplerDesc, Validation};
 
 /// The validation counter is not blind: a barrier that names the wrong old layout (the image

@@ -1,14 +1,10 @@
-//! The three Task #7 assets: the committed files equal what the generator writes, and each
-//! loads with exact counts, bounds, unit normals and UVs in range. No GPU needed.
+//! The three Task #7 assets (made by `samples/make_obj_assets.rs`, which tests that the
+//! committed files equal its output): each loads with exact counts, bounds, unit normals and UVs in range. No GPU needed.
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use parvo::MeshObjFile;
-
-#[allow(dead_code)] // only `generate` is used here
-#[path = "../samples/make_obj_assets.rs"]
-mod make_obj_assets;
 
 fn assets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
@@ -16,29 +12,6 @@ fn assets() -> PathBuf {
 
 fn load(name: &str) -> MeshObjFile {
     MeshObjFile::new(assets().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
-
-/// The committed assets are exactly what `samples/make_obj_assets.rs` writes: text byte for
-/// byte, textures texel for texel (PNG compression may differ between image versions).
-#[test]
-fn committed_assets_match_the_generator() {
-    for asset in make_obj_assets::generate() {
-        let path = assets().join(asset.name);
-        match asset.content {
-            make_obj_assets::Content::Text(text) => {
-                let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-                assert!(
-                    committed == text,
-                    "{} differs from the generator's output; run `cargo run --example make_obj_assets`",
-                    path.display()
-                );
-            }
-            make_obj_assets::Content::Image(img) => {
-                let committed = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
-                assert!(committed == img, "{} differs from the generator's texture", path.display());
-            }
-        }
-    }
 }
 
 /// Checks what holds for every asset: no warnings, unit normals, UVs in 0..1, every

@@ -1,8 +1,6 @@
 //! `Sampler::new` checks every field against the device before Vulkan sees it.
 
-mod common;
-
-use common::{assert_clean, lavapipe};
+use parvo::measure::screenshot::{assert_clean, lavapipe};
 use parvo::{vk, Error, Sampler, SamplerDesc};
 
 /// A LOD bias beyond `maxSamplerLodBias` is rejected with a message naming the limit; the

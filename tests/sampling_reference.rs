@@ -19,11 +19,9 @@
 //! The derivatives are axis-aligned, where every scale-factor approximation the spec
 //! allows agrees with the exact length (so no √2 slack is needed).
 
-mod common;
-
 use std::sync::Arc;
 
-use common::{assert_clean, lavapipe};
+use parvo::measure::screenshot::{assert_clean, lavapipe};
 use parvo::texture::mip_chain::{level_count, FilterMode, MipChain};
 use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::vulkan::shaders;

@@ -20,11 +20,13 @@ use glam::{Vec2, Vec3, Vec4};
 
 /// The five ways the lesson builds a tangent frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum TangentFrame {
     /// The slide's `t = normalize(cross(n, vec3(1,1,1)))`, `b = cross(n, t)`.
     Slide,
     /// The same idea (a basis from N alone) without a singular direction in practice:
     /// Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
+    #[cfg_attr(feature = "cli", value(name = "stable_onb"))]
     StableOnb,
     /// The sphere's own parameterisation: T = east = ∂p/∂u, B = north.
     Analytic,
