@@ -22,9 +22,15 @@
 //!   `ground_truth.png` and one `plane_<config>.png` per configuration.
 //! - `mipgen.csv` (`image,method,where,ms,level,width,height,rmse_codes,max_err_codes`),
 //!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, one line per method).
+//! - `filter_range.csv`, `filter_range.md`, `filter_range.png`: where bilinear serves (the
+//!   slide: 0.5 to 2 texels per pixel). A 256×256 crop of the Blue Marble and white noise,
+//!   shown at 0.25 to 16 texels per pixel, nearest, bilinear (level 0) and trilinear, each
+//!   by FLIP against the area-average truth (`parvo::measure::filter_range`).
+//! - `anisotropy_cost.md`: texels read per pixel by each filter and the memory traffic that
+//!   is at 1920×1080 and 60 Hz without a texture cache (the slide's "tens of GB/s").
 //!
 //! ## Try this
-//! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
+//! - `--width 1280 --height 720` for a larger plane (slower).
 //! - `--frames 50` for steadier medians on a busy machine.
 
 use std::path::Path;
@@ -344,6 +350,80 @@ fn mipgen(
     Ok(())
 }
 
+/// Where bilinear serves: error of nearest, bilinear and trilinear against texels per pixel.
+fn filter_range(device: &Arc<Device>, dir: &Path) -> Result<()> {
+    let earth = texture::load_rgba8(&lesson::asset("earth/earth-blue-marble.jpg"))?;
+    let photo = image::imageops::crop_imm(&earth, 2800, 560, 256, 256).to_image();
+    let noise = lesson::noise_texture(256, 256, 7);
+    let scales = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0];
+    let mut csv =
+        String::from("texture,texels_per_pixel,nearest_flip,bilinear_flip,trilinear_flip,bilinear_over_trilinear\n");
+    let mut md = String::from(
+        "| texture | texels per pixel | nearest | bilinear (level 0) | trilinear | bilinear / trilinear |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
+    let mut series = Vec::new();
+    for (name, tex) in [("photo", &photo), ("noise", &noise)] {
+        eprintln!("filter range: {name} at {} scales...", scales.len());
+        let (image, _) = texture::upload_with_mips(
+            device,
+            name,
+            tex,
+            vk::Format::R8G8B8A8_UNORM,
+            FilterMode::Unorm,
+            vk::ImageUsageFlags::empty(),
+        )?;
+        let rows = parvo::measure::filter_range::measure(device, tex, &image, (128, 128), &scales)?;
+        for r in &rows {
+            let ratio = f64::from(r.bilinear / r.trilinear);
+            csv += &format!(
+                "{name},{},{:.5},{:.5},{:.5},{ratio:.3}\n",
+                r.texels_per_pixel, r.nearest, r.bilinear, r.trilinear
+            );
+            md += &format!(
+                "| {name} | {} | {:.4} | {:.4} | {:.4} | {ratio:.2} |\n",
+                r.texels_per_pixel, r.nearest, r.bilinear, r.trilinear
+            );
+        }
+        let line = |label: &str, f: &dyn Fn(&parvo::measure::filter_range::RangeRow) -> f32| Series {
+            label: format!("{label}, {name}"),
+            points: rows.iter().map(|r| (r.texels_per_pixel, f64::from(f(r)))).collect(),
+            line: true,
+        };
+        series.push(line("nearest", &|r| r.nearest));
+        series.push(line("bilinear", &|r| r.bilinear));
+        series.push(line("trilinear", &|r| r.trilinear));
+    }
+    print!("{md}");
+    write_text(&dir.join("filter_range.csv"), &csv)?;
+    write_text(&dir.join("filter_range.md"), &md)?;
+    let spec = PlotSpec {
+        title: "Where bilinear serves: error against texels per pixel",
+        x_label: "log10 texels per pixel (0.25 to 16)",
+        y_label: "mean FLIP vs area-average truth",
+        log_x: true,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("filter_range.png"), &spec, &series)?;
+
+    use parvo::measure::filter_range::FilterCost;
+    let mut md = String::from(
+        "| filter | texels read per pixel | GB/s at 1920x1080, 60 Hz, RGBA8, no cache |\n| --- | --- | --- |\n",
+    );
+    for (name, cost) in [
+        ("nearest", FilterCost::Nearest),
+        ("bilinear", FilterCost::Bilinear),
+        ("trilinear", FilterCost::Trilinear),
+        ("anisotropic x2", FilterCost::Anisotropic(2)),
+        ("anisotropic x4", FilterCost::Anisotropic(4)),
+        ("anisotropic x8", FilterCost::Anisotropic(8)),
+        ("anisotropic x16", FilterCost::Anisotropic(16)),
+    ] {
+        md += &format!("| {name} | {} | {:.1} |\n", cost.texels(), cost.uncached_gb_per_s((1920, 1080), 60, 4));
+    }
+    print!("{md}");
+    write_text(&dir.join("anisotropy_cost.md"), &md)
+}
+
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
     let dir = &args.common.out;
@@ -367,6 +447,7 @@ fn run(args: Args) -> Result<()> {
         log_y: false,
     };
     plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
+    filter_range(&device, dir)?;
     lesson::finish(&device)
 }
 

@@ -2,6 +2,7 @@
 //! reports share.
 
 pub mod bicubic;
+pub mod filter_range;
 pub mod lod_check;
 pub mod metrics;
 pub mod normal_truth;

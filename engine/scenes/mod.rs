@@ -4,6 +4,7 @@
 //! magnifier with its bicubic filters (lesson 08), the tilted ground plane (lessons 06 and
 //! 07), one sphere draw (Task #6) and the textured quad (lessons 01 and 03).
 
+pub mod affine;
 pub mod earth;
 pub mod magnifier;
 pub mod plane;
