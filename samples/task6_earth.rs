@@ -11,7 +11,11 @@
 //!   vertex (Task #3's vertex shader; the colour is interpolated). Right: the same
 //!   lighting per pixel with the interpolated vertex normal. The left one shows the mesh
 //!   (a star-shaped, blotchy terminator); the right one is smooth. Per-pixel lighting is
-//!   also the only place a normal map can be read.
+//!   also where the normal map belongs. The slide says the map can only be sampled in the
+//!   pixel shader (HLSL's `tex2D` needs screen-space derivatives); a Vulkan vertex shader can
+//!   sample it with `textureLod`, but a normal read per vertex is interpolated like any
+//!   vertex normal, and the relief lives *inside* the triangles: the mapped normal must vary
+//!   from pixel to pixel, so it is read per pixel.
 //! * `task6_earth_b_normal_map.png`: step 3a. The normal from the normal map, in the tangent
 //!   frame `--frame` (the sphere's exact east/north frame by default), grey, no colour: the
 //!   relief alone. The Himalaya and the Tibetan plateau stand out in the upper half.
