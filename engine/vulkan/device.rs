@@ -127,7 +127,11 @@ impl Device {
             eprintln!(
                 "parvo: using {} (validation {})",
                 describe(&properties),
-                if instance.validation_on() { "on" } else { "off" }
+                match (instance.validation_on(), instance.best_practices_on()) {
+                    (true, true) => "on, with best practices",
+                    (true, false) => "on",
+                    (false, _) => "off",
+                }
             );
         }
 

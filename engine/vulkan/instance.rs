@@ -4,16 +4,32 @@
 //! validation (it catches missing or wrong barriers, the most common Vulkan mistake). Every
 //! error or warning the layer reports is printed and counted; [`Instance::validation_counts`]
 //! lets a lesson or test fail on any of them.
+//!
+//! **Best practices** ([`Validation::BestPractices`], or `PARVO_BEST_PRACTICES=1` for any
+//! program) adds the layer's portability and performance advice: barriers whose access masks
+//! do not fit the layouts, stage masks wider than needed, clears a GPU cannot compress. Its
+//! NVIDIA and AMD checks stand in for those GPUs while parvo runs on lavapipe; layer 1.3.239
+//! takes them only from the environment, so set
+//! `VK_LAYER_ENABLES=`[`VENDOR_CHECKS`] as well. Messages that do not apply to parvo are in
+//! `validation-allow.txt` ([`crate::vulkan::allow_list`]): printed, marked allowed, not counted.
 
-use std::ffi::{c_void, CStr};
+use std::ffi::{c_char, c_void, CStr};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
 use ash::vk;
 
 use crate::error::{Error, Result, VkContext};
+use crate::vulkan::allow_list::{self, AllowList};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// The value of `VK_LAYER_ENABLES` that turns on the validation layer's NVIDIA and AMD
+/// best-practices checks, with best practices itself. Layer 1.3.239 has no API for the vendor
+/// checks (`VK_EXT_layer_settings` came later), so they are set in the environment of the
+/// program, before it starts: `tests/best_practices.rs` does this for every lesson.
+pub const VENDOR_CHECKS: &str = "VK_VALIDATION_FEATURE_ENABLE_BEST_PRACTICES_EXT:\
+VALIDATION_CHECK_ENABLE_VENDOR_SPECIFIC_NVIDIA:VALIDATION_CHECK_ENABLE_VENDOR_SPECIFIC_AMD";
 
 /// Whether to load the validation layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,24 +41,33 @@ pub enum Validation {
     Required,
     /// Never load it (benchmarks, to measure the driver and not the layer).
     Off,
+    /// Required, with the layer's best-practices checks on as well (see the module docs).
+    BestPractices,
 }
 
 impl Validation {
-    /// Applies the `PARVO_VALIDATION` environment variable to `Auto`.
+    /// Applies the environment: `PARVO_BEST_PRACTICES=1` turns `Auto` and `Required` into
+    /// `BestPractices`; otherwise `PARVO_VALIDATION` applies to `Auto`. `Off` stays off (it
+    /// is chosen in code, by programs that time the driver).
     pub fn from_env(self) -> Self {
-        match (self, std::env::var("PARVO_VALIDATION").ok().as_deref()) {
-            (Validation::Auto, Some("0")) => Validation::Off,
-            (Validation::Auto, Some("1")) => Validation::Required,
-            (v, _) => v,
+        let var = |name| std::env::var(name).ok();
+        match (self, var("PARVO_BEST_PRACTICES").as_deref(), var("PARVO_VALIDATION").as_deref()) {
+            (Validation::Auto | Validation::Required, Some("1"), _) => Validation::BestPractices,
+            (Validation::Auto, _, Some("0")) => Validation::Off,
+            (Validation::Auto, _, Some("1")) => Validation::Required,
+            (v, _, _) => v,
         }
     }
 }
 
-/// Errors and warnings reported by the validation layer so far.
+/// Errors and warnings reported by the validation layer so far, and the allow list that
+/// decides which warnings do not count.
 #[derive(Debug, Default)]
 pub struct ValidationCounters {
     errors: AtomicU32,
     warnings: AtomicU32,
+    allowed: AtomicU32,
+    allow: AllowList,
 }
 
 /// The loaded Vulkan library and the `VkInstance`, with the debug messenger if validation is on.
@@ -55,6 +80,7 @@ pub struct Instance {
     pub debug_utils: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
     validation_on: bool,
+    best_practices: bool,
     // The messenger's callback reads this through a raw pointer: it must outlive the messenger,
     // which `Drop` destroys first.
     counters: Arc<ValidationCounters>,
@@ -69,11 +95,12 @@ impl Instance {
         // SAFETY: plain query with no pointers of ours.
         let layers = unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
         let have_layer = layers.iter().any(|l| l.layer_name_as_c_str().ok() == Some(VALIDATION_LAYER));
-        let validation_on = match validation.from_env() {
+        let validation = validation.from_env();
+        let validation_on = match validation {
             Validation::Off => false,
             Validation::Auto => have_layer,
-            Validation::Required if have_layer => true,
-            Validation::Required => return Err(Error::NoValidationLayer),
+            Validation::Required | Validation::BestPractices if have_layer => true,
+            Validation::Required | Validation::BestPractices => return Err(Error::NoValidationLayer),
         };
         // Instance extensions come from the loader and drivers, and also from layers: the
         // validation layer provides VK_EXT_validation_features (and debug_utils).
@@ -90,8 +117,14 @@ impl Instance {
         let has = |name: &CStr| exts.iter().any(|e| e.extension_name_as_c_str().ok() == Some(name));
         let have_debug_utils = has(ash::ext::debug_utils::NAME);
         let have_features = validation_on && has(ash::ext::validation_features::NAME);
-        if validation_on && !have_debug_utils && validation.from_env() == Validation::Required {
+        let required = matches!(validation, Validation::Required | Validation::BestPractices);
+        if validation_on && !have_debug_utils && required {
             // Without a messenger nothing would be counted, and "zero errors" would mean nothing.
+            return Err(Error::NoValidationLayer);
+        }
+        let best_practices = validation == Validation::BestPractices;
+        if best_practices && !have_features {
+            // Best practices can only be asked for through VK_EXT_validation_features.
             return Err(Error::NoValidationLayer);
         }
 
@@ -108,7 +141,7 @@ impl Instance {
             ext_names.push(ash::ext::validation_features::NAME.as_ptr());
         }
 
-        let counters = Arc::new(ValidationCounters::default());
+        let counters = Arc::new(ValidationCounters { allow: AllowList::builtin()?, ..Default::default() });
         let messenger_info = || {
             vk::DebugUtilsMessengerCreateInfoEXT::default()
                 .message_severity(
@@ -127,7 +160,11 @@ impl Instance {
         let mut instance_messenger_info = messenger_info();
         // Synchronization validation checks every read and write against the barriers we
         // recorded; without it, a missing barrier usually "works" on lavapipe and breaks on a GPU.
-        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        // Best practices, when asked for, checks what is valid but slow or unportable.
+        let mut enables = vec![vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        if best_practices {
+            enables.push(vk::ValidationFeatureEnableEXT::BEST_PRACTICES);
+        }
         let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
 
         let mut info = vk::InstanceCreateInfo::default()
@@ -163,7 +200,7 @@ impl Instance {
             },
             _ => vk::DebugUtilsMessengerEXT::null(),
         };
-        Ok(Instance { entry, raw, debug_utils, messenger, validation_on, counters })
+        Ok(Instance { entry, raw, debug_utils, messenger, validation_on, best_practices, counters })
     }
 
     /// Whether the validation layer is loaded.
@@ -171,9 +208,20 @@ impl Instance {
         self.validation_on
     }
 
-    /// `(errors, warnings)` reported by the validation layer so far.
+    /// Whether the layer's best-practices checks are on.
+    pub fn best_practices_on(&self) -> bool {
+        self.best_practices
+    }
+
+    /// `(errors, warnings)` reported by the validation layer so far, not counting the
+    /// warnings that `validation-allow.txt` allows.
     pub fn validation_counts(&self) -> (u32, u32) {
         (self.counters.errors.load(Ordering::SeqCst), self.counters.warnings.load(Ordering::SeqCst))
+    }
+
+    /// Warnings reported so far that `validation-allow.txt` allows (printed, not counted).
+    pub fn allowed_count(&self) -> u32 {
+        self.counters.allowed.load(Ordering::SeqCst)
     }
 
     /// `Err(Error::Validation)` if any error or warning was reported.
@@ -198,7 +246,8 @@ impl Drop for Instance {
     }
 }
 
-/// Prints every warning and error from the validation layer and counts it.
+/// Prints every warning and error from the validation layer and counts it, unless the allow
+/// list allows it (a warning only: errors always count).
 unsafe extern "system" fn debug_callback(
     severity: vk::DebugUtilsMessageSeverityFlagsEXT,
     _types: vk::DebugUtilsMessageTypeFlagsEXT,
@@ -207,22 +256,22 @@ unsafe extern "system" fn debug_callback(
 ) -> vk::Bool32 {
     // SAFETY: `user` is the `Arc<ValidationCounters>` pointer the Instance keeps alive; `data`
     // is valid for the duration of the callback, as the spec guarantees.
-    let (counters, message) = unsafe {
+    let (counters, id, message) = unsafe {
         let counters = &*(user as *const ValidationCounters);
-        let message = if data.is_null() || (*data).p_message.is_null() {
-            "(no message)".into()
-        } else {
-            CStr::from_ptr((*data).p_message).to_string_lossy()
-        };
-        (counters, message)
+        let text = |p: *const c_char| if p.is_null() { None } else { Some(CStr::from_ptr(p).to_string_lossy()) };
+        let (id, message) =
+            if data.is_null() { (None, None) } else { (text((*data).p_message_id_name), text((*data).p_message)) };
+        (counters, id.unwrap_or_default(), message.unwrap_or_else(|| "(no message)".into()))
     };
-    let label = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
         counters.errors.fetch_add(1, Ordering::SeqCst);
-        "error"
+        eprintln!("[vulkan validation error] {message}");
+    } else if counters.allow.find(&id, &message).is_some() {
+        counters.allowed.fetch_add(1, Ordering::SeqCst);
+        eprintln!("[vulkan validation warning, allowed by {}] {message}", allow_list::FILE);
     } else {
         counters.warnings.fetch_add(1, Ordering::SeqCst);
-        "warning"
-    };
-    eprintln!("[vulkan validation {label}] {message}");
+        eprintln!("[vulkan validation warning] {message}");
+    }
     vk::FALSE
 }

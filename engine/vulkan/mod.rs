@@ -5,6 +5,7 @@
 //! Ownership: every owner holds an `Arc<Device>` and frees its handles in `Drop`, so the
 //! device is always destroyed last.
 
+pub mod allow_list;
 pub mod buffer;
 pub mod commands;
 pub mod descriptors;
