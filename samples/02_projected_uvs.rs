@@ -226,7 +226,7 @@ impl ProjectionScene {
         let base = |name, vs, fs| GraphicsDesc {
             set_layouts: std::slice::from_ref(&grid_set.layout),
             push_constant_bytes: std::mem::size_of::<Push>() as u32,
-            depth_format: Some(vk::Format::D32_SFLOAT),
+            depth_format: Some(OffscreenTarget::DEPTH_FORMAT),
             cull_mode: vk::CullModeFlags::BACK,
             ..GraphicsDesc::new(name, vs, fs, unorm)
         };

@@ -271,17 +271,18 @@ fn mipgen(
     for frame in 0..WARMUP + args.frames {
         device.submit_once("timed blit chain", |cmd| {
             // Every level back to TRANSFER_DST (contents kept: the old layout is not
-            // UNDEFINED), after the previous run's shader-read transitions, so the loop runs
-            // again exactly as the first time.
+            // UNDEFINED), after the previous run's shader-read transitions (the stages the
+            // blit loop hands the levels to), so the loop runs again exactly as the first time.
+            // Nothing writes a level in SHADER_READ_ONLY_OPTIMAL: no access to make available.
             image.barrier(
                 cmd,
                 image.full_range(),
                 (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
-                (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE),
                 (
-                    vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
-                    vk::AccessFlags2::TRANSFER_WRITE | vk::AccessFlags2::TRANSFER_READ,
+                    vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::NONE,
                 ),
+                (vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT, vk::AccessFlags2::TRANSFER_WRITE),
             );
             timer.start(cmd);
             lesson06::record_blit_chain(device, cmd, &image);

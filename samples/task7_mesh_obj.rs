@@ -277,7 +277,7 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
             vertex_attributes: &attributes,
             set_layouts: &set_layouts,
             push_constant_bytes: std::mem::size_of::<Push>() as u32,
-            depth_format: Some(vk::Format::D32_SFLOAT),
+            depth_format: Some(OffscreenTarget::DEPTH_FORMAT),
             // No culling: parvo's assets wind every face counter-clockwise seen from outside,
             // but files from elsewhere often mix windings (and `--render` takes any file). The
             // depth test hides the far side; mesh.frag lights back faces from their side.
@@ -290,23 +290,28 @@ pub fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u
     let yaws = |i: usize| if n == 3 { [-30.0, 200.0, -32.0][i] } else { -30.0 };
     let models: Vec<Mat4> = meshes.iter().enumerate().map(|(i, m)| model_matrix(m, i, n, yaws(i))).collect();
     target.render("task 7 meshes", [0.55, 0.62, 0.7, 1.0], |cmd| {
-        for (i, (mesh, materials)) in gpu.iter().enumerate() {
-            let Some((_, pipeline)) = pipelines.iter().find(|(uv, _)| *uv == mesh.has_uvs) else { continue };
-            mesh.bind(device, cmd);
-            for part in &mesh.parts {
-                let m = &materials[part.material.unwrap_or(materials.len() - 1)];
-                pipeline.bind(cmd, Some(m.set.set));
-                pipeline.push(
-                    cmd,
-                    &Push {
-                        model: models[i].to_cols_array_2d(),
-                        diffuse: m.diffuse,
-                        specular: m.specular,
-                        uv_transform: m.uv_transform,
-                        flags: [u32::from(m.textured), 0, 0, 0],
-                    },
-                );
-                mesh.draw_part(device, cmd, part);
+        // Draws grouped by pipeline, each pipeline bound once (the GPU vendors' advice: sort
+        // draws by pipeline); a material change binds only its descriptor set. The surfaces
+        // are opaque and depth-tested, so the order does not change the picture.
+        for (has_uvs, pipeline) in &pipelines {
+            pipeline.bind(cmd, None);
+            for (i, (mesh, materials)) in gpu.iter().enumerate().filter(|(_, (mesh, _))| mesh.has_uvs == *has_uvs) {
+                mesh.bind(device, cmd);
+                for part in &mesh.parts {
+                    let m = &materials[part.material.unwrap_or(materials.len() - 1)];
+                    pipeline.bind_set(cmd, m.set.set);
+                    pipeline.push(
+                        cmd,
+                        &Push {
+                            model: models[i].to_cols_array_2d(),
+                            diffuse: m.diffuse,
+                            specular: m.specular,
+                            uv_transform: m.uv_transform,
+                            flags: [u32::from(m.textured), 0, 0, 0],
+                        },
+                    );
+                    mesh.draw_part(device, cmd, part);
+                }
             }
         }
         Ok(())

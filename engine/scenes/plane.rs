@@ -187,7 +187,9 @@ impl<'a> PlaneScene<'a> {
             Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
         };
         let push = self.camera.push(w, h, max_aniso);
-        self.target.render("plane", [0.0, 0.0, 0.0, 1.0], |cmd| {
+        // The full-screen triangle writes every pixel (plane or sky), so the clear colour never
+        // shows: all zeros is the one a GPU can clear without writing (a compressed clear).
+        self.target.render("plane", [0.0; 4], |cmd| {
             pipeline.bind(cmd, Some(set.set));
             pipeline.push(cmd, &push);
             crate::vulkan::commands::draw(&self.device, cmd, 3);

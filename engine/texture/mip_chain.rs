@@ -349,11 +349,39 @@ pub fn check_blit_support(device: &Device, format: vk::Format) -> Result<()> {
     }
 }
 
+/// Who uses an image in `layout`, for the barriers around a readback: the stages, the access
+/// that may have written it there, and the access that reads it there.
+fn layout_users(layout: vk::ImageLayout) -> Result<(vk::PipelineStageFlags2, vk::AccessFlags2, vk::AccessFlags2)> {
+    match layout {
+        // Shaders sample it; nothing writes an image in a read-only layout, so there is nothing
+        // to make available, only reads to wait for.
+        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL => Ok((
+            vk::PipelineStageFlags2::VERTEX_SHADER
+                | vk::PipelineStageFlags2::FRAGMENT_SHADER
+                | vk::PipelineStageFlags2::COMPUTE_SHADER,
+            vk::AccessFlags2::NONE,
+            vk::AccessFlags2::SHADER_SAMPLED_READ,
+        )),
+        // Copies and blits write it (an upload that left levels to be filled on the GPU).
+        vk::ImageLayout::TRANSFER_DST_OPTIMAL => Ok((
+            vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+            vk::AccessFlags2::TRANSFER_WRITE,
+            vk::AccessFlags2::NONE,
+        )),
+        other => Err(Error::invalid(
+            "mip readback",
+            format!("images in {other:?}; fix: read from SHADER_READ_ONLY_OPTIMAL or TRANSFER_DST_OPTIMAL"),
+        )),
+    }
+}
+
 /// Copies mip level `level` of `image` (layer 0) back to the CPU as tightly packed texels.
 ///
-/// The image must be in `layout` (usually `SHADER_READ_ONLY_OPTIMAL`); it is moved to
-/// `TRANSFER_SRC_OPTIMAL` for the copy and back to `layout` afterwards.
+/// The image must be in `layout`, `SHADER_READ_ONLY_OPTIMAL` (a finished texture) or
+/// `TRANSFER_DST_OPTIMAL`; it is moved to `TRANSFER_SRC_OPTIMAL` for the copy and back to
+/// `layout` afterwards.
 pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::ImageLayout) -> Result<Vec<u8>> {
+    let (users, written_by, read_by) = layout_users(layout)?;
     let texel = texel_size(image.desc.format)
         .ok_or_else(|| Error::invalid("mip readback", format!("{:?} has no known texel size", image.desc.format)))?;
     if level >= image.desc.mip_levels {
@@ -373,13 +401,13 @@ pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::I
     )?;
     let range = image.level_range(level);
     device.submit_once(&format!("read level {level} of {}", image.desc.name), |cmd| {
-        // Whatever wrote or sampled the level last (a blit, a copy, a shader) must finish
-        // before the copy reads it.
+        // Whatever used the level last in `layout` (a shader's sampling, a copy's or blit's
+        // writes) must finish, and its writes be made available, before the copy reads it.
         image.barrier(
             cmd,
             range,
             (layout, vk::ImageLayout::TRANSFER_SRC_OPTIMAL),
-            (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_WRITE),
+            (users, written_by),
             (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
         );
         let region = vk::BufferImageCopy::default()
@@ -408,13 +436,14 @@ pub fn read_level(device: &Arc<Device>, image: &Image, level: u32, layout: vk::I
             (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
             (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
         );
-        // Back to the caller's layout; later shader reads wait for the copy's read to finish.
+        // Back to the caller's layout, after the copy's read; the next users of that layout
+        // (shaders sampling it, or copies and blits writing it) wait for the transition.
         image.barrier(
             cmd,
             range,
             (vk::ImageLayout::TRANSFER_SRC_OPTIMAL, layout),
-            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
-            (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::NONE),
+            (users, read_by | written_by),
         );
         Ok(())
     })?;

@@ -4,12 +4,13 @@
 //! Every other engine object holds an `Arc<Device>`, so the device is destroyed last, after
 //! every buffer, image and pipeline made from it.
 
-use std::ffi::CString;
+use std::ffi::{c_char, CStr, CString};
 use std::mem::ManuallyDrop;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::AllocationSizes;
 
 use crate::error::{Error, Result, VkContext};
 use crate::vulkan::instance::{Instance, Validation};
@@ -66,6 +67,49 @@ fn describe(props: &vk::PhysicalDeviceProperties) -> String {
         vk::api_version_major(props.api_version),
         vk::api_version_minor(props.api_version)
     )
+}
+
+/// Whether `physical` offers pageable device memory, and the device extensions that enable it.
+fn pageable_memory(instance: &Instance, physical: vk::PhysicalDevice) -> Result<(bool, Vec<*const c_char>)> {
+    // SAFETY: plain query on a physical device of this instance.
+    let offered = unsafe { instance.raw.enumerate_device_extension_properties(physical) }
+        .vk("vkEnumerateDeviceExtensionProperties")?;
+    let has = |name: &CStr| offered.iter().any(|e| e.extension_name_as_c_str().ok() == Some(name));
+    let (pageable, priority) = (ash::ext::pageable_device_local_memory::NAME, ash::ext::memory_priority::NAME);
+    if !(has(pageable) && has(priority)) {
+        return Ok((false, Vec::new()));
+    }
+    let mut feature = vk::PhysicalDevicePageableDeviceLocalMemoryFeaturesEXT::default();
+    let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut feature);
+    // SAFETY: `physical` came from this instance; the chain points at locals.
+    unsafe { instance.raw.get_physical_device_features2(physical, &mut features) };
+    if feature.pageable_device_local_memory == vk::TRUE {
+        Ok((true, vec![pageable.as_ptr(), priority.as_ptr()]))
+    } else {
+        Ok((false, Vec::new()))
+    }
+}
+
+/// The sizes of the memory blocks gpu-allocator carves allocations from.
+///
+/// It makes 256 MiB blocks for device memory and 64 MiB blocks for host-visible memory. On a
+/// device whose device-local memory is all host-visible (lavapipe, most integrated GPUs)
+/// textures land in the 64 MiB blocks too: Task #6's 43 MiB colour chain and its 43 MiB
+/// staging buffer do not fit in one, so each upload allocates a block that is freed right
+/// after and allocated again for the next upload (the layer's NVIDIA check
+/// `AllocateMemory-ReuseAllocations`). There, host-visible blocks get the device size.
+fn block_sizes(instance: &Instance, physical: vk::PhysicalDevice) -> AllocationSizes {
+    const DEVICE_BLOCK: u64 = 256 << 20;
+    const HOST_BLOCK: u64 = 64 << 20;
+    // SAFETY: plain query on a physical device of this instance.
+    let memory = unsafe { instance.raw.get_physical_device_memory_properties(physical) };
+    let types = &memory.memory_types[..(memory.memory_type_count as usize).min(memory.memory_types.len())];
+    let local = vk::MemoryPropertyFlags::DEVICE_LOCAL;
+    let unified = types
+        .iter()
+        .filter(|t| t.property_flags.contains(local))
+        .all(|t| t.property_flags.contains(vk::MemoryPropertyFlags::HOST_VISIBLE));
+    AllocationSizes::new(DEVICE_BLOCK, if unified { DEVICE_BLOCK } else { HOST_BLOCK })
 }
 
 impl Device {
@@ -154,11 +198,21 @@ impl Device {
         let priorities = [1.0f32];
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        let info = vk::DeviceCreateInfo::default()
+        // Where the driver offers it, let it page device memory out under pressure by its own
+        // priorities (VK_EXT_pageable_device_local_memory, which needs VK_EXT_memory_priority):
+        // gpu-allocator cannot give each allocation a priority itself.
+        let (pageable, extensions) = pageable_memory(&instance, physical)?;
+        let mut pageable_features =
+            vk::PhysicalDevicePageableDeviceLocalMemoryFeaturesEXT::default().pageable_device_local_memory(true);
+        let mut info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
             .enabled_features(&features)
             .push_next(&mut v13)
             .push_next(&mut v12);
+        if pageable {
+            info = info.push_next(&mut pageable_features);
+        }
         // SAFETY: `info` points at locals that outlive the call.
         let raw = unsafe { instance.raw.create_device(physical, &info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue 0 of a family we created.
@@ -170,7 +224,7 @@ impl Device {
             physical_device: physical,
             debug_settings: Default::default(),
             buffer_device_address: false,
-            allocation_sizes: Default::default(),
+            allocation_sizes: block_sizes(&instance, physical),
         }) {
             Ok(a) => a,
             Err(source) => {

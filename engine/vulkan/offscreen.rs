@@ -15,7 +15,7 @@ use crate::vulkan::timer::GpuTimer;
 pub struct OffscreenTarget {
     /// The colour attachment.
     pub color: Image,
-    /// The depth attachment (`D32_SFLOAT`), if requested.
+    /// The depth attachment ([`OffscreenTarget::DEPTH_FORMAT`]), if requested.
     pub depth: Option<Image>,
     timer: GpuTimer,
     device: Arc<Device>,
@@ -26,6 +26,12 @@ pub struct OffscreenTarget {
 pub const MAX_TARGET_SIZE: u32 = 8192;
 
 impl OffscreenTarget {
+    /// The depth format of every target; pipelines that test depth name it. 32-bit float
+    /// depth works as an attachment on lavapipe and practically every GPU. 16-bit depth would
+    /// halve the memory traffic, but it is too coarse for Task #7: its picture changes with
+    /// `D16_UNORM` (tried on lavapipe).
+    pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
     /// Creates a `width`×`height` target with the given colour format and optional depth.
     pub fn new(
         device: &Arc<Device>,
@@ -66,7 +72,7 @@ impl OffscreenTarget {
                     &format!("{name} depth"),
                     width,
                     height,
-                    vk::Format::D32_SFLOAT,
+                    Self::DEPTH_FORMAT,
                     vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
                 ),
             )?)

@@ -184,6 +184,15 @@ impl GraphicsPipeline {
         }
     }
 
+    /// Binds descriptor set 0 alone, for the next draws with this (already bound) pipeline:
+    /// switching materials need not bind the pipeline again.
+    pub fn bind_set(&self, cmd: vk::CommandBuffer, set: vk::DescriptorSet) {
+        // SAFETY: `cmd` is recording; the set's layout is compatible with this pipeline's.
+        unsafe {
+            self.device.raw.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 0, &[set], &[])
+        };
+    }
+
     /// Sets the push constants (vertex and fragment stages) from a plain-data struct.
     pub fn push<T: bytemuck::Pod>(&self, cmd: vk::CommandBuffer, value: &T) {
         // SAFETY: the layout declares a push range of at least size_of::<T>() for these stages.
