@@ -14,6 +14,17 @@ use crate::error::{Error, Result};
 static FONT: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/fonts/DejaVuSans.ttf"));
 static REGISTER: Once = Once::new();
 
+/// A tick label: up to two decimals, trailing zeros dropped, and no "-0".
+fn tick(v: f64) -> String {
+    let t = format!("{v:.2}");
+    let t = t.trim_end_matches('0').trim_end_matches('.').to_string();
+    if t == "-0" {
+        "0".into()
+    } else {
+        t
+    }
+}
+
 /// One named set of points.
 #[derive(Clone, Debug)]
 pub struct Series {
@@ -79,9 +90,12 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
     // The backend picks the encoder from the extension, so the temporary name ends in .png.
     let tmp = path.with_extension("partial.png");
     {
-        let root = BitMapBackend::new(&tmp, (900, 560)).into_drawing_area();
+        // The legend gets its own column to the right of the chart, so it never covers data.
+        let legend_width = 40 + 8 * series.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as u32;
+        let root = BitMapBackend::new(&tmp, (760 + legend_width, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
+        let (chart_area, legend_area) = root.split_horizontally(760);
+        let mut chart = ChartBuilder::on(&chart_area)
             .caption(spec.title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(44)
@@ -93,6 +107,9 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
             .x_desc(spec.x_label)
             .y_desc(spec.y_label)
             .label_style(("sans-serif", 14))
+            // "-0.0" is 0: format the tick labels without a sign on zero.
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
             .draw()
             .map_err(|e| fail(e.to_string()))?;
         for (i, (s, p)) in series.iter().zip(&pts).enumerate() {
@@ -102,19 +119,30 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
                     .draw_series(LineSeries::new(p.iter().copied(), colour.stroke_width(2)))
                     .map_err(|e| fail(e.to_string()))?;
             }
-            chart
-                .draw_series(p.iter().map(|&q| Circle::new(q, 5, colour.filled())))
-                .map_err(|e| fail(e.to_string()))?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 5, colour.filled()));
+            // Series after the eighth reuse a colour; a different marker tells them apart.
+            if (i / COLOURS.len()) % 2 == 0 {
+                chart
+                    .draw_series(p.iter().map(|&q| Circle::new(q, 5, colour.filled())))
+                    .map_err(|e| fail(e.to_string()))?;
+            } else {
+                chart
+                    .draw_series(p.iter().map(|&q| TriangleMarker::new(q, 6, colour.filled())))
+                    .map_err(|e| fail(e.to_string()))?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
+        for (i, s) in series.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let y = 60 + 24 * i as i32;
+            let marker: DynElement<BitMapBackend, (i32, i32)> = if (i / COLOURS.len()) % 2 == 0 {
+                Circle::new((12, y), 5, colour.filled()).into_dyn()
+            } else {
+                TriangleMarker::new((12, y), 6, colour.filled()).into_dyn()
+            };
+            legend_area.draw(&marker).map_err(|e| fail(e.to_string()))?;
+            legend_area
+                .draw(&Text::new(s.label.clone(), (26, y - 8), ("sans-serif", 14).into_font()))
+                .map_err(|e| fail(e.to_string()))?;
+        }
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     std::fs::rename(&tmp, path).map_err(|source| {
