@@ -57,6 +57,9 @@ fn generate() -> Vec<Asset> {
         img("textures/roof.png", roof_texture()),
         img("textures/wood.png", wood_texture()),
         img("textures/window.png", window_texture()),
+        text("unwrapped_cube.obj", unwrapped_cube_obj()),
+        text("unwrapped_cube.mtl", "# parvo's unwrapped cube (written by samples/make_obj_assets.rs)\nnewmtl cross\nKd 1 1 1\nKs 0.2 0.2 0.2\nNs 32\nmap_Kd textures/cube_cross.png\n".into()),
+        img("textures/cube_cross.png", cube_cross_texture()),
     ]
 }
 
@@ -121,6 +124,159 @@ fn newell(points: &[[f32; 3]]) -> [f32; 3] {
 // ---------------------------------------------------------------------------------------
 // The cube
 // ---------------------------------------------------------------------------------------
+
+/// The cube's six faces: outward normal and the four corners (position numbers, 1-based, by
+/// bits: x = bit 0, y = bit 1, z = bit 2), counter-clockwise seen from outside.
+const CUBE_FACES: [([f32; 3], [usize; 4]); 6] = [
+    ([1.0, 0.0, 0.0], [2, 4, 8, 6]),
+    ([-1.0, 0.0, 0.0], [1, 5, 7, 3]),
+    ([0.0, 1.0, 0.0], [3, 7, 8, 4]),
+    ([0.0, -1.0, 0.0], [1, 2, 6, 5]),
+    ([0.0, 0.0, 1.0], [5, 6, 8, 7]),
+    ([0.0, 0.0, -1.0], [1, 3, 4, 2]),
+];
+
+/// Position number `i` (1-based) of the cube: each coordinate ±1 from a bit of `i − 1`.
+fn cube_corner(i: usize) -> [f32; 3] {
+    let c = |bit: u32| if (i - 1) & (1 << bit) != 0 { 1.0 } else { -1.0 };
+    [c(0), c(1), c(2)]
+}
+
+/// Where corner `p` of the face with `normal` lies in the cross unwrap: the texture is a 4×3
+/// grid of squares, the four side faces in the middle row (−x, +z, +x, −z from left to right)
+/// and +y above, −y below the +z face. Each face is unfolded about the edge it shares with
+/// its neighbour in the cross, so neighbouring squares agree along every shared edge (the
+/// seams of this unwrap are the outline of the cross: there, one 3D edge has two places).
+fn cross_uv(normal: [f32; 3], p: [f32; 3]) -> [f32; 2] {
+    let [x, y, z] = p;
+    // (column, row, across, down) with across and down in [0, 1] inside the square.
+    let (col, row, a, d) = match normal {
+        [n, _, _] if n > 0.5 => (2.0, 1.0, (1.0 - z) / 2.0, (1.0 - y) / 2.0),
+        [n, _, _] if n < -0.5 => (0.0, 1.0, (z + 1.0) / 2.0, (1.0 - y) / 2.0),
+        [_, n, _] if n > 0.5 => (1.0, 0.0, (x + 1.0) / 2.0, (z + 1.0) / 2.0),
+        [_, n, _] if n < -0.5 => (1.0, 2.0, (x + 1.0) / 2.0, (1.0 - z) / 2.0),
+        [_, _, n] if n > 0.5 => (1.0, 1.0, (x + 1.0) / 2.0, (1.0 - y) / 2.0),
+        _ => (3.0, 1.0, (1.0 - x) / 2.0, (1.0 - y) / 2.0),
+    };
+    [(col + a) / 4.0, (row + d) / 3.0]
+}
+
+/// The cube with a real unwrap: 8 positions, 14 texture coordinates (the corners of the
+/// cross: a 3D corner on a seam has two or three), 6 normals, one texture for all faces.
+fn unwrapped_cube_obj() -> String {
+    let mut s = String::from(
+        "# parvo's unwrapped cube (written by samples/make_obj_assets.rs): one texture, the six\n\
+         # faces laid out as a cross (textures/cube_cross.png shows the layout). 8 positions,\n\
+         # 14 texture coordinates, 6 normals; v/vt/vn quads, counter-clockwise from outside.\n\
+         mtllib unwrapped_cube.mtl\no unwrapped_cube\n",
+    );
+    for i in 1..=8 {
+        v3(&mut s, "v", cube_corner(i));
+    }
+    // Every distinct (u, v) once, in the order the faces first use them.
+    let mut uvs: Vec<[f32; 2]> = Vec::new();
+    let mut corners_vt = Vec::new();
+    for (n, corners) in &CUBE_FACES {
+        let ids: Vec<usize> = corners
+            .iter()
+            .map(|&c| {
+                let uv = cross_uv(*n, cube_corner(c));
+                match uvs.iter().position(|q| *q == uv) {
+                    Some(k) => k + 1,
+                    None => {
+                        uvs.push(uv);
+                        uvs.len()
+                    }
+                }
+            })
+            .collect();
+        corners_vt.push(ids);
+    }
+    // OBJ's v grows upwards from the bottom row of the image (OpenGL's convention); the loader
+    // turns it into Vulkan's v, which grows downwards from the top row, so write 1 − v.
+    for uv in &uvs {
+        vt(&mut s, [uv[0], 1.0 - uv[1]]);
+    }
+    for (n, _) in &CUBE_FACES {
+        v3(&mut s, "vn", *n);
+    }
+    s.push_str("usemtl cross\ns off\n");
+    for (fi, (_, corners)) in CUBE_FACES.iter().enumerate() {
+        let line: Vec<String> =
+            corners.iter().zip(&corners_vt[fi]).map(|(v, t)| format!("{v}/{t}/{}", fi + 1)).collect();
+        let _ = writeln!(s, "f {}", line.join(" "));
+    }
+    s
+}
+
+/// The cross texture (512×384): each face's square in its own colour with its dice number in
+/// pips, the unused corners a faint checker, and the **UV layout** drawn over it: every
+/// triangle edge of the mesh in texture space (the quads' outlines and the diagonals the
+/// loader cuts them along), as a modelling tool shows it.
+fn cube_cross_texture() -> image::RgbaImage {
+    let (w, h) = (512u32, 384u32);
+    // Dice: +z 1, +x 2, +y 3, −y 4, −x 5, −z 6 (opposite faces sum to 7).
+    let face_of = |col: u32, row: u32| -> Option<(usize, [f32; 3])> {
+        match (col, row) {
+            (1, 1) => Some((1, [0.85, 0.3, 0.25])),
+            (2, 1) => Some((2, [0.95, 0.7, 0.2])),
+            (1, 0) => Some((3, [0.3, 0.7, 0.35])),
+            (1, 2) => Some((4, [0.25, 0.55, 0.85])),
+            (0, 1) => Some((5, [0.6, 0.35, 0.75])),
+            (3, 1) => Some((6, [0.35, 0.75, 0.8])),
+            _ => None,
+        }
+    };
+    let pips = |n: usize| -> Vec<(f32, f32)> {
+        let (a, m, b) = (0.27, 0.5, 0.73);
+        match n {
+            1 => vec![(m, m)],
+            2 => vec![(a, a), (b, b)],
+            3 => vec![(a, a), (m, m), (b, b)],
+            4 => vec![(a, a), (b, a), (a, b), (b, b)],
+            5 => vec![(a, a), (b, a), (m, m), (a, b), (b, b)],
+            _ => vec![(a, a), (b, a), (a, m), (b, m), (a, b), (b, b)],
+        }
+    };
+    let mut img = image::RgbaImage::from_fn(w, h, |x, y| {
+        let (col, row) = (x / 128, y / 128);
+        let (fx, fy) = ((x % 128) as f32 / 128.0, (y % 128) as f32 / 128.0);
+        match face_of(col, row) {
+            Some((n, c)) => {
+                if pips(n).iter().any(|&(px, py)| (fx - px).powi(2) + (fy - py).powi(2) < 0.0081) {
+                    rgb(0.97, 0.97, 0.95)
+                } else {
+                    rgb(c[0], c[1], c[2])
+                }
+            }
+            None if ((x / 16) + (y / 16)) % 2 == 0 => rgb(0.86, 0.86, 0.86),
+            None => rgb(0.93, 0.93, 0.93),
+        }
+    });
+    // The UV layout, from the same coordinates the OBJ file gets.
+    let mut line = |a: [f32; 2], b: [f32; 2]| {
+        let steps = 600;
+        for i in 0..=steps {
+            let t = i as f32 / steps as f32;
+            let (u, v) = (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t);
+            let (cx, cy) = ((u * w as f32).clamp(0.0, w as f32 - 1.0), (v * h as f32).clamp(0.0, h as f32 - 1.0));
+            for (dx, dy) in [(0.0, 0.0), (-1.0, 0.0), (0.0, -1.0), (-1.0, -1.0)] {
+                let (px, py) =
+                    ((cx + dx).clamp(0.0, w as f32 - 1.0) as u32, (cy + dy).clamp(0.0, h as f32 - 1.0) as u32);
+                img.put_pixel(px, py, rgb(0.1, 0.1, 0.12));
+            }
+        }
+    };
+    for (n, corners) in &CUBE_FACES {
+        let uv: Vec<[f32; 2]> = corners.iter().map(|&c| cross_uv(*n, cube_corner(c))).collect();
+        for k in 0..4 {
+            line(uv[k], uv[(k + 1) % 4]);
+        }
+        // A convex quad is cut along its first diagonal (corner 0 to corner 2).
+        line(uv[0], uv[2]);
+    }
+    img
+}
 
 fn cube_obj() -> String {
     let mut s = String::from(
@@ -548,6 +704,38 @@ mod tests {
                     let committed = image::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8();
                     assert!(committed == img, "{} differs from the generator's texture", path.display());
                 }
+            }
+        }
+    }
+
+    /// The cross unwrap is a real one: 14 distinct texture coordinates (8 corners, 6 of them
+    /// twice or three times on the cross's outline), and along each of the five edges inside
+    /// the cross the two faces that meet there put both end corners at the same (u, v).
+    #[test]
+    fn cross_unwrap_agrees_along_its_inner_edges() {
+        let mut all: Vec<[f32; 2]> = Vec::new();
+        for (n, corners) in &CUBE_FACES {
+            for &c in corners {
+                let uv = cross_uv(*n, cube_corner(c));
+                if !all.contains(&uv) {
+                    all.push(uv);
+                }
+            }
+        }
+        assert_eq!(all.len(), 14);
+        let face = |normal: [f32; 3]| CUBE_FACES.iter().find(|(n, _)| *n == normal).unwrap();
+        let front = face([0.0, 0.0, 1.0]);
+        for (a, b) in [
+            (front, face([0.0, 1.0, 0.0])),
+            (front, face([0.0, -1.0, 0.0])),
+            (front, face([1.0, 0.0, 0.0])),
+            (front, face([-1.0, 0.0, 0.0])),
+            (face([1.0, 0.0, 0.0]), face([0.0, 0.0, -1.0])),
+        ] {
+            let shared: Vec<usize> = a.1.iter().copied().filter(|c| b.1.contains(c)).collect();
+            assert_eq!(shared.len(), 2, "faces {:?} and {:?} share an edge", a.0, b.0);
+            for c in shared {
+                assert_eq!(cross_uv(a.0, cube_corner(c)), cross_uv(b.0, cube_corner(c)), "corner {c}");
             }
         }
     }

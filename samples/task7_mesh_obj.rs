@@ -408,6 +408,35 @@ mod tests {
         assert_clean(&device);
     }
 
+    /// A cube with a real unwrap (`assets/unwrapped_cube.obj`, the six faces as a cross on one
+    /// texture with its UV layout drawn over it): seen from above the front-right corner, the
+    /// front shows one pip on red, the top three on green, the right two on orange. Threshold
+    /// as above; the same cube with the v of every texture coordinate unflipped (the classic
+    /// OBJ mistake: the top face then shows the bottom's four pips) is far above it.
+    #[test]
+    fn unwrapped_cube() {
+        let device = lavapipe();
+        let cube = load(&lesson::asset("unwrapped_cube.obj"), 60.0).unwrap();
+        let img = render(&device, &[&cube], (320, 320)).unwrap();
+        let t = Thresholds { mean: 0.02, percentile: Some((0.99, 0.3)) };
+        check_screenshot("task7_unwrapped_cube", &img, t);
+        let text = std::fs::read_to_string(lesson::asset("unwrapped_cube.obj")).unwrap();
+        let unflipped: String = text
+            .lines()
+            .map(|l| match l.strip_prefix("vt ").map(|r| r.split(' ').collect::<Vec<_>>()) {
+                Some(uv) => format!("vt {} {}\n", uv[0], 1.0 - uv[1].parse::<f32>().unwrap()),
+                None => format!("{l}\n"),
+            })
+            .collect();
+        let dir = lesson::asset("");
+        let options = ObjOptions { material_dir: Some(dir), crease_angle_degrees: 60.0 };
+        let wrong = MeshObjFile::from_bytes(unflipped.as_bytes(), "unflipped cube", &options).unwrap();
+        let wrong = render(&device, &[&wrong], (320, 320)).unwrap();
+        let m = flip_mean(&img, &wrong);
+        assert!(m > 3.0 * t.mean, "an unflipped v scores only {m}");
+        assert_clean(&device);
+    }
+
     /// Something is drawn where each mesh is, and the background stays where none is.
     #[test]
     fn each_mesh_covers_its_slot() {
