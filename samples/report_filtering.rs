@@ -5,7 +5,8 @@
 //!
 //! Renders the tilted-plane scene of lessons 06 and 07 with every filtering configuration the
 //! course names (nearest and linear without mipmaps, the four mip modes, trilinear, hardware
-//! anisotropy, the shader's N-sample anisotropy ×2 to ×16), and measures for each:
+//! anisotropy, the shader's N-sample anisotropy ×2 to ×16, and a RIP map sampled in the shader),
+//! and measures for each:
 //! - **GPU time**: timestamp queries around the draw, the median of 41 frames after 3
 //!   warm-up frames (the first frame also pays lavapipe's shader compilation);
 //! - **error** against the supersampled ground truth (`plane_scene::ground_truth`: up to
@@ -45,6 +46,7 @@ use parvo::measure::plot::{self, PlotSpec, Series};
 use parvo::measure::stats::median;
 use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, area_reference, FilterMode, MipChain};
+use parvo::texture::rip_map::RipMap;
 use parvo::texture::{self, blit_chain};
 use parvo::{vk, Device, GpuTimer, Result, Sampler, SamplerDesc};
 
@@ -69,8 +71,14 @@ struct Args {
 const WARMUP: u32 = 3;
 
 /// The plot's series, one per family of configurations.
-const FAMILIES: [&str; 5] =
-    ["no mipmaps", "mip modes 1-3", "trilinear", "hardware anisotropy x2-x16", "shader anisotropy x2-x16"];
+const FAMILIES: [&str; 6] = [
+    "no mipmaps",
+    "mip modes 1-3",
+    "trilinear",
+    "hardware anisotropy x2-x16",
+    "shader anisotropy x2-x16",
+    "RIP map (quadrilinear, 4x memory)",
+];
 
 /// One configuration of the scene.
 struct Config {
@@ -84,7 +92,7 @@ struct Config {
 fn configs() -> Vec<Config> {
     let tri = SamplerDesc::LINEAR_MIPMAP_LINEAR;
     let c = |name, sampler, shading, family| Config { name, sampler, shading, family };
-    let [no_mips, mip_modes, trilinear, hardware, shader] = FAMILIES;
+    let [no_mips, mip_modes, trilinear, hardware, shader, rip] = FAMILIES;
     vec![
         c("nearest_no_mips", SamplerDesc::NEAREST, Shading::Hardware, no_mips),
         c("linear_no_mips", SamplerDesc::LINEAR, Shading::Hardware, no_mips),
@@ -100,6 +108,8 @@ fn configs() -> Vec<Config> {
         c("shader_aniso_x4", tri, Shading::ShaderAnisotropic(4), shader),
         c("shader_aniso_x8", tri, Shading::ShaderAnisotropic(8), shader),
         c("shader_aniso_x16", tri, Shading::ShaderAnisotropic(16), shader),
+        // The scene for this one samples the RIP-map atlas; its sampler is not used.
+        c("rip_map", SamplerDesc::NEAREST, Shading::RipMap, rip),
     ]
 }
 
@@ -119,6 +129,12 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     let image =
         texture::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
     let scene = PlaneScene::new(device, &image, size, PlaneCamera::CLASSIC)?;
+    // The same plane with the RIP map of the same texture (every level from level 0 by the
+    // exact area filter in linear light), for the `rip_map` configuration.
+    let rip = RipMap::build(&tex)?;
+    let atlas = texture::upload_rgba8(device, "plane RIP atlas", &rip.atlas, vk::Format::R8G8B8A8_SRGB)?;
+    let rip_scene = PlaneScene::new(device, &atlas, size, PlaneCamera::CLASSIC)?;
+    let scene_for = |shading: Shading| if shading == Shading::RipMap { &rip_scene } else { &scene };
     eprintln!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
     let t0 = Instant::now();
     let truth = ground_truth(&PlaneCamera::CLASSIC, &tex, size);
@@ -129,13 +145,14 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
         .iter()
         .map(|c| Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT)))
         .collect::<Result<_>>()?;
-    let sets = samplers.iter().map(|s| scene.descriptor_set(s)).collect::<Result<Vec<_>>>()?;
+    let sets =
+        samplers.iter().zip(&all).map(|(s, c)| scene_for(c.shading).descriptor_set(s)).collect::<Result<Vec<_>>>()?;
     // Round-robin: every round draws every configuration once, so a change in the machine's
     // load (this is a shared CPU for lavapipe) affects all configurations alike.
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); all.len()];
     for round in 0..WARMUP + args.frames {
         for (k, c) in all.iter().enumerate() {
-            let ms = scene.frame(&sets[k], c.shading)?;
+            let ms = scene_for(c.shading).frame(&sets[k], c.shading)?;
             if round >= WARMUP {
                 times[k].push(ms);
             }
@@ -146,8 +163,8 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     eprintln!();
     let mut rows = Vec::new();
     for (i, c) in all.iter().enumerate() {
-        scene.frame(&sets[i], c.shading)?;
-        let img = scene.target.read_rgba8()?;
+        scene_for(c.shading).frame(&sets[i], c.shading)?;
+        let img = scene_for(c.shading).target.read_rgba8()?;
         let row = Row {
             name: c.name.into(),
             gpu_ms: median(&times[i]),
@@ -182,6 +199,15 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
             &format!("{},{:.4},{:.5},{:.3}\n", r.name.split(' ').next().unwrap_or(&r.name), r.gpu_ms, r.flip, r.psnr);
         md += &format!("| {} | {:.2} | {:.4} | {:.2} |\n", r.name, r.gpu_ms, r.flip, r.psnr);
     }
+    let mips = mip_chain::memory(256, 256, 1, 4);
+    md += &format!(
+        "\nMemory of the 256x256 RGBA8 texture: {} B alone, {} B with its mip chain (x{:.2}), {} B as a RIP map (x{:.2}).\n",
+        mips.base_bytes,
+        mips.chain_bytes,
+        mips.ratio(),
+        rip.bytes(),
+        rip.bytes() as f64 / mips.base_bytes as f64
+    );
     write_text(&dir.join("filtering.csv"), &csv)?;
     write_text(&dir.join("filtering.md"), &md)?;
     let series: Vec<Series> = FAMILIES

@@ -6,8 +6,13 @@
 // HARDWARE:     texture(): the sampler decides (filters, mip mode, hardware anisotropy).
 // SHADER_ANISO: the N-sample scheme of the Vulkan spec's note, written out: N = ceil(eta)
 //               trilinear samples along the footprint's major axis at LOD log2(rho_max/eta).
+// RIP:          tex is a RIP-map atlas (engine/texture/rip_map.rs): the level along u and the
+//               level along v are chosen separately from the footprint's extent in each,
+//               and the four nearest levels (i, j), (i+1, j), (i, j+1), (i+1, j+1) are read
+//               bilinearly with texelFetch and blended: 16 texels, the RIP map's "trilinear".
 // @variant HARDWARE HARDWARE=1
 // @variant SHADER_ANISO SHADER_ANISO=1
+// @variant RIP RIP=1
 
 layout(set = 0, binding = 0) uniform sampler2D tex;
 
@@ -19,6 +24,28 @@ layout(push_constant) uniform Push {
 } push;
 
 layout(location = 0) out vec4 out_color;
+
+#ifdef RIP
+// Level 0's size: the atlas is (2w - 1) x (2h - 1) for a w x h power-of-two texture.
+ivec2 rip_base() {
+    return (textureSize(tex, 0) + 1) / 2;
+}
+
+// Bilinear filtering of RIP level (i, j) at uv, repeating inside the level.
+vec4 rip_bilinear(vec2 uv, int i, int j) {
+    ivec2 base = rip_base();
+    ivec2 size = max(ivec2(base.x >> i, base.y >> j), ivec2(1));
+    ivec2 offset = 2 * base - 2 * size; // widths of the levels to the left, heights above
+    vec2 p = uv * vec2(size) - 0.5;
+    ivec2 p0 = ivec2(floor(p));
+    vec2 f = p - vec2(p0);
+    vec4 t00 = texelFetch(tex, offset + (p0 % size + size) % size, 0);
+    vec4 t10 = texelFetch(tex, offset + ((p0 + ivec2(1, 0)) % size + size) % size, 0);
+    vec4 t01 = texelFetch(tex, offset + ((p0 + ivec2(0, 1)) % size + size) % size, 0);
+    vec4 t11 = texelFetch(tex, offset + ((p0 + ivec2(1, 1)) % size + size) % size, 0);
+    return mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
+}
+#endif
 
 void main() {
     vec2 ndc = gl_FragCoord.xy / push.target.xy * 2.0 - 1.0;
@@ -35,6 +62,19 @@ void main() {
     bool hit = w.y < 0.0 && t * length(w) <= push.plane.y;
 #ifdef HARDWARE
     vec4 c = texture(tex, uv);
+#elif defined(RIP)
+    vec2 ts = vec2(rip_base());
+    vec2 ddx = dFdx(uv), ddy = dFdy(uv);
+    // The footprint's extent along u and along v, in level-0 texels, and a level for each.
+    float fu = max(abs(ddx.x), abs(ddy.x)) * ts.x;
+    float fv = max(abs(ddx.y), abs(ddy.y)) * ts.y;
+    vec2 top = log2(ts);
+    vec2 lod = clamp(log2(max(vec2(fu, fv), vec2(1e-20))), vec2(0.0), top);
+    ivec2 l0 = ivec2(floor(lod));
+    ivec2 l1 = min(l0 + 1, ivec2(top));
+    vec2 blend = lod - vec2(l0);
+    vec4 c = mix(mix(rip_bilinear(uv, l0.x, l0.y), rip_bilinear(uv, l1.x, l0.y), blend.x),
+                 mix(rip_bilinear(uv, l0.x, l1.y), rip_bilinear(uv, l1.x, l1.y), blend.x), blend.y);
 #else
     vec2 ts = vec2(textureSize(tex, 0));
     vec2 ddx = dFdx(uv), ddy = dFdy(uv);

@@ -103,6 +103,9 @@ pub enum Shading {
     /// The N-sample anisotropic scheme written out in the shader, with at most this many
     /// trilinear samples along the footprint's major axis (use a trilinear sampler).
     ShaderAnisotropic(u32),
+    /// The scene's texture is a RIP-map atlas ([`crate::texture::rip_map::RipMap`]): levels
+    /// along u and v chosen separately, read with `texelFetch` (the sampler is not used).
+    RipMap,
 }
 
 /// The plane scene rendered into an sRGB target of a fixed size, with one texture.
@@ -114,6 +117,7 @@ pub struct PlaneScene {
     texture: Arc<Image>,
     hardware: GraphicsPipeline,
     shader_aniso: GraphicsPipeline,
+    rip: GraphicsPipeline,
     device: Arc<Device>,
     // Only its layout is used (compatible with every set made by `descriptor_set`).
     _layout_set: DescriptorSet,
@@ -144,6 +148,7 @@ impl PlaneScene {
         };
         let hardware = make("plane (hardware filtering)", shaders::PLANE_FRAG_HARDWARE)?;
         let shader_aniso = make("plane (shader anisotropy)", shaders::PLANE_FRAG_SHADER_ANISO)?;
+        let rip = make("plane (RIP map)", shaders::PLANE_FRAG_RIP)?;
         let target = OffscreenTarget::new(device, "plane target", width, height, format, false)?;
         Ok(PlaneScene {
             camera,
@@ -151,6 +156,7 @@ impl PlaneScene {
             texture: texture.clone(),
             hardware,
             shader_aniso,
+            rip,
             device: device.clone(),
             _layout_set: layout_set,
         })
@@ -169,6 +175,7 @@ impl PlaneScene {
         let (pipeline, max_aniso) = match shading {
             Shading::Hardware => (&self.hardware, 1.0),
             Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+            Shading::RipMap => (&self.rip, 1.0),
         };
         let push = self.camera.push(w, h, max_aniso);
         // The full-screen triangle writes every pixel (plane or sky), so the clear colour never

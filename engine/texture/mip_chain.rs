@@ -174,7 +174,7 @@ pub fn area_weights(src: u32, dst: u32) -> Vec<Vec<(u32, f64)>> {
 }
 
 /// Resamples `texels` (`extent`, x fastest) to `dst` with the separable area filter, in f64.
-fn area_resample(texels: &[[f64; 4]], extent: [u32; 3], dst: [u32; 3]) -> Vec<[f64; 4]> {
+pub(crate) fn area_resample(texels: &[[f64; 4]], extent: [u32; 3], dst: [u32; 3]) -> Vec<[f64; 4]> {
     let mut cur = texels.to_vec();
     let mut size = extent;
     for axis in 0..3 {
@@ -238,7 +238,7 @@ fn halve_2d(texels: &[[f32; 4]], extent: [u32; 3]) -> Option<Vec<[f32; 4]>> {
 }
 
 /// Decodes 8-bit RGBA texels to linear values according to `mode`.
-fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
+pub(crate) fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
     // sRGB decoding through a table of the 256 possible codes: the same values as calling
     // `srgb_to_linear` per texel, without a `powf` for each of millions of channels.
     let srgb: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));

@@ -5,6 +5,7 @@
 pub mod blit_chain;
 pub mod mip_chain;
 pub mod reference_sampler;
+pub mod rip_map;
 
 use std::path::Path;
 use std::sync::Arc;
