@@ -60,6 +60,8 @@ fn generate() -> Vec<Asset> {
         text("unwrapped_cube.obj", unwrapped_cube_obj()),
         text("unwrapped_cube.mtl", "# parvo's unwrapped cube (written by samples/make_obj_assets.rs)\nnewmtl cross\nKd 1 1 1\nKs 0.2 0.2 0.2\nNs 32\nmap_Kd textures/cube_cross.png\n".into()),
         img("textures/cube_cross.png", cube_cross_texture()),
+        text("tiled_quad.obj", tiled_quad_obj()),
+        text("tiled_quad.mtl", "# parvo's tiled quad (written by samples/make_obj_assets.rs)\nnewmtl brick\nKd 1 1 1\nKs 0.05 0.05 0.05\nNs 8\nmap_Kd textures/brick.png\n".into()),
     ]
 }
 
@@ -206,6 +208,27 @@ fn unwrapped_cube_obj() -> String {
             corners.iter().zip(&corners_vt[fi]).map(|(v, t)| format!("{v}/{t}/{}", fi + 1)).collect();
         let _ = writeln!(s, "f {}", line.join(" "));
     }
+    s
+}
+
+/// The slide's sample quad: the slide gives only the range of its texture coordinates, −5 to
+/// 5, which with repeat addressing shows the texture 10 times across and 10 times up
+/// (tiling). Written with the optional `w` components (`v x y z 1`, `vt u v 0`), which are
+/// the defaults and which MeshObjFile ignores.
+fn tiled_quad_obj() -> String {
+    let mut s = String::from(
+        "# parvo's tiled quad (written by samples/make_obj_assets.rs): the slide's sample, texture\n\
+         # coordinates from -5 to 5, so the brick texture tiles 10 x 10 with repeat addressing.\n\
+         # The optional w components are written out: v x y z 1, vt u v 0 (the defaults).\n\
+         mtllib tiled_quad.mtl\no tiled_quad\n",
+    );
+    for (x, y) in [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+        let _ = writeln!(s, "v {} {} 0 1", num(x), num(y));
+    }
+    for (u, v) in [(-5.0f32, -5.0f32), (5.0, -5.0), (5.0, 5.0), (-5.0, 5.0)] {
+        let _ = writeln!(s, "vt {} {} 0", num(u), num(v));
+    }
+    s.push_str("vn 0 0 1\nusemtl brick\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
     s
 }
 

@@ -408,6 +408,25 @@ mod tests {
         assert_clean(&device);
     }
 
+    /// The slide's sample quad, texture coordinates −5 to 5: with repeat addressing the brick
+    /// texture tiles 10×10 over its two triangles. Threshold as above; the same quad with the
+    /// coordinates clamped to 0..1 (one brick tile stretched over the quad) is far above it.
+    #[test]
+    fn tiled_quad() {
+        let device = lavapipe();
+        let quad = load(&lesson::asset("tiled_quad.obj"), 60.0).unwrap();
+        let img = render(&device, &[&quad], (320, 320)).unwrap();
+        let t = Thresholds { mean: 0.02, percentile: Some((0.99, 0.3)) };
+        check_screenshot("task7_tiled_quad", &img, t);
+        let text =
+            std::fs::read_to_string(lesson::asset("tiled_quad.obj")).unwrap().replace("-5", "0").replace(" 5", " 1");
+        let options = ObjOptions { material_dir: Some(lesson::asset("")), crease_angle_degrees: 60.0 };
+        let once = MeshObjFile::from_bytes(text.as_bytes(), "untiled quad", &options).unwrap();
+        let m = flip_mean(&img, &render(&device, &[&once], (320, 320)).unwrap());
+        assert!(m > 3.0 * t.mean, "one tile instead of ten scores only {m}");
+        assert_clean(&device);
+    }
+
     /// A cube with a real unwrap (`assets/unwrapped_cube.obj`, the six faces as a cross on one
     /// texture with its UV layout drawn over it): seen from above the front-right corner, the
     /// front shows one pip on red, the top three on green, the right two on orange. Threshold
