@@ -19,10 +19,16 @@
 //!   specular highlight on the oceans only (the water mask).
 //!
 //! It also writes the normal map it generated from the height map,
-//! `task6_earth_normal_map.png`, and prints its mean blue. All three textures get a full mip
-//! chain built on the CPU (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the
-//! normal map averaged and renormalised, the mask averaged) and are sampled trilinearly, so
-//! the coastlines towards the limb, where one pixel covers many texels, do not alias.
+//! `task6_earth_normal_map.png`, and prints its mean blue. Its slopes come from a
+//! fourth-order stencil whose east-west baseline matches the north-south one at every
+//! latitude (`--stencil`, `parvo::shading::stencil`): the same relief east-west and
+//! north-south. All three textures get a full mip chain built on the CPU
+//! (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the normal map averaged
+//! and renormalised, the mask averaged) and are sampled trilinearly, so the coastlines towards
+//! the limb, where one pixel covers many texels, do not alias. The normal map's levels also
+//! keep how much the normals inside them disagree, and the shader turns that into a wider
+//! highlight and a softer diffuse term (Toksvig; `--normal-mips`,
+//! `parvo::shading::normal_mips`), so distant mountains keep their shading.
 //!
 //! **Errata.** The slide's encoding formula (R, G, B) = ((x, y, z) − 1) / 2 is wrong; it is
 //! ((x, y, z) + 1) / 2 (see `parvo::shading::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
@@ -46,6 +52,12 @@
 //! * `--no-mipmaps --width 300 --height 300`: level 0 only; the coastlines and the relief
 //!   near the limb break into noise (one pixel now covers about three colour texels at the
 //!   centre, and the bilinear filter reads only four of them).
+//! * `--stencil wide_k`: the normal map as it was made before, east-west slopes over twice
+//!   the north-south distance near the equator; the Himalaya's east-west ridges soften.
+//! * `--land-specular 0.5 --distance 4.8 --sun-lat 45 --sun-lon 96`: glossy land seen from
+//!   afar with the sun glinting on Tibet; then add `--normal-mips renormalize` and watch the
+//!   highlight break into sparkles (each mip texel lit as one flat mirror) or
+//!   `--normal-mips lean` for the anisotropic lobe.
 
 use std::process::ExitCode;
 
@@ -201,8 +213,8 @@ mod tests {
     /// and is left out) the trilinear picture is clearly closer to it in linear light than the
     /// picture that reads level 0 only.
     ///
-    /// Measured on lavapipe at 256×256: RMS 0.0119 against 0.0185. A perceptual metric hardly
-    /// tells them apart (mean FLIP 0.0272 against 0.0275): trilinear filtering also blurs a
+    /// Measured on lavapipe at 256×256: RMS 0.0130 against 0.0202. A perceptual metric hardly
+    /// tells them apart (mean FLIP 0.0258 against 0.0289): trilinear filtering also blurs a
     /// little more than the box, and FLIP counts blur about as it counts aliasing.
     #[test]
     fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
@@ -342,6 +354,61 @@ mod tests {
         // Around the singular point the slide's frame spins through every angle.
         assert!(stats[&TangentFrame::Slide].0.max_deg > 90.0);
         drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Issue 13: far away, the default normal-map mip scheme (Toksvig) is closer to the truth
+    /// than renormalised averages. The truth is the same shading from level 0 with 64 samples
+    /// per pixel; the scene is the report's far view (glossy land, the sun glinting on the
+    /// Himalaya), FLIP over the disc.
+    ///
+    /// Measured on lavapipe at 160×160: Toksvig 0.0610 against renormalised 0.0798 (0.76 of it;
+    /// 0.70 at the report's 400×400). 0.85 leaves room for other CPUs' rounding, which moves
+    /// both alike; a scheme that throws the spread away again gives a ratio near 1.
+    #[test]
+    fn the_default_normal_mips_beat_renormalised_averages_far_away() {
+        use parvo::measure::metrics::flip_mean_where;
+        use parvo::scenes::earth::render_supersampled;
+        use parvo::shading::normal_mips::NormalMips;
+        let device = lavapipe();
+        let [_, _, (_, far)] = EarthView::mip_views(160);
+        let textures = load_textures(&device, &far).unwrap();
+        let flip = |mips| {
+            let v = EarthView { normal_mips: mips, ..far.clone() };
+            let truth = render_supersampled(&device, &v, &textures, Output::Earth, 8).unwrap();
+            let img = render_stage(&device, &v, &textures, Output::Earth).unwrap();
+            flip_mean_where(&truth, &img, |x, y| v.in_disc(x, y, 0.0))
+        };
+        let (chosen, renormalised) = (flip(NormalMips::DEFAULT), flip(NormalMips::Renormalize));
+        eprintln!(
+            "far view, FLIP over the disc: {} {chosen:.4}, renormalize {renormalised:.4}",
+            NormalMips::DEFAULT.name()
+        );
+        assert!(chosen < 0.85 * renormalised, "{chosen} is not clearly below renormalised {renormalised}");
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Every mip scheme draws both stages with validation clean, and asking for LEAN from
+    /// textures loaded without its moments is an error that says what to do, not a panic.
+    #[test]
+    fn every_normal_mip_scheme_renders() {
+        use parvo::shading::normal_mips::NormalMips;
+        let device = lavapipe();
+        let opts = EarthView { normal_mips: NormalMips::Lean, land_specular: 0.5, ..small(64, 64) };
+        let textures = load_textures(&device, &opts).unwrap();
+        for mips in NormalMips::ALL {
+            let v = EarthView { normal_mips: mips, ..opts.clone() };
+            for output in [Output::Relief, Output::Earth] {
+                let img = render_stage(&device, &v, &textures, output).unwrap();
+                let lit = img.pixels().filter(|p| p[0] > 40).count();
+                assert!(lit > 500, "{} {output:?}: only {lit} lit pixels", mips.name());
+            }
+        }
+        let plain = load_textures(&device, &small(64, 64)).unwrap();
+        let err = render_stage(&device, &opts, &plain, Output::Earth).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(err.contains("normal_mips = lean"), "{err}");
+        drop((textures, plain));
         assert_clean(&device);
     }
 

@@ -24,6 +24,26 @@ pub fn flip_mean(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f32
     nv_flip::FlipPool::from_image(&flip_map(reference, actual)).mean()
 }
 
+/// Mean FLIP error of `actual` against `reference` over the pixels (x, y) where `keep` is
+/// true: for a planet on black space, the disc, so the empty sky does not dilute the error.
+/// FLIP still sees the whole image (its filters look across the mask's edge). NaN if `keep`
+/// holds nowhere.
+pub fn flip_mean_where(
+    reference: &image::RgbaImage,
+    actual: &image::RgbaImage,
+    keep: impl Fn(u32, u32) -> bool,
+) -> f64 {
+    let w = actual.width();
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for (i, v) in flip_map(reference, actual).to_vec().into_iter().enumerate() {
+        if keep(i as u32 % w, i as u32 / w) {
+            sum += f64::from(v);
+            n += 1;
+        }
+    }
+    sum / n as f64
+}
+
 /// PSNR in dB of the RGB channels of `actual` against `reference`, peak 255; infinite for
 /// identical images.
 pub fn psnr_db(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f64 {

@@ -6,5 +6,6 @@ pub mod lod_check;
 pub mod metrics;
 pub mod normal_truth;
 pub mod plot;
+pub mod relief_truth;
 pub mod screenshot;
 pub mod stats;

@@ -5,12 +5,14 @@
 //! - Stage a ([`render_stage_a`]): one directional light, diffuse only, on a coarse sphere,
 //!   per vertex against per pixel.
 //! - Stage b ([`Output::Relief`]): the normal from the normal map (made from the height map
-//!   by [`crate::shading::normal_map`]) in a tangent frame ([`TangentFrame`]), grey: the relief
-//!   alone.
-//! - Stage c ([`Output::Earth`]): the Blue Marble colour on top, a highlight on the oceans.
+//!   by [`crate::shading::normal_map`] with a slope [`Stencil`]) in a tangent frame
+//!   ([`TangentFrame`]), grey: the relief alone.
+//! - Stage c ([`Output::Earth`]): the Blue Marble colour on top, a highlight on the oceans
+//!   (and on land too with [`EarthView::land_specular`], the report's glossy-land variant).
 //!
-//! The shaders are `shaders-glsl/earth.vert` and `earth.frag`, one variant per output and
-//! frame ([`shaders_for`]); every texture has a full mip chain built on the CPU.
+//! The shaders are `shaders-glsl/earth.vert` and `earth.frag`, one variant per output, frame
+//! and normal-map mip scheme ([`NormalMips`], [`shaders_for`]); every texture has a full mip
+//! chain built on the CPU.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -18,12 +20,14 @@ use std::sync::Arc;
 use ash::vk;
 use glam::{DMat3, DVec3, Mat4, Vec3};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::geometry::camera::Camera;
 use crate::geometry::sphere::{self, SphereMesh, VertexLayout};
 use crate::measure::normal_truth::SphereView;
 use crate::scenes::sphere_pass::SpherePass;
 use crate::shading::normal_map::{self, HeightMap, NormalMap, Relief};
+use crate::shading::normal_mips::{LeanChains, NormalMips};
+use crate::shading::stencil::Stencil;
 use crate::shading::tangent_frames::TangentFrame;
 use crate::texture::{self, mip_chain::FilterMode, upload_with_mips};
 use crate::vulkan::device::Device;
@@ -85,6 +89,18 @@ pub struct EarthView {
     /// Sample the textures' level 0 only (bilinear), as before mipmaps: aliased coastlines.
     #[cfg_attr(feature = "cli", arg(long = "no-mipmaps", action = clap::ArgAction::SetFalse))]
     pub mipmaps: bool,
+    /// How the normal map's slopes are estimated from the heights: five_point (default,
+    /// isotropic), wide_k (before issue 13), nearest_k, matched or scharr.
+    #[cfg_attr(feature = "cli", arg(long, value_enum, default_value_t = EarthView::DEFAULT.stencil))]
+    pub stencil: Stencil,
+    /// What the normal map's mip levels keep of the relief: toksvig (default), renormalize
+    /// (before issue 13) or lean.
+    #[cfg_attr(feature = "cli", arg(long = "normal-mips", value_enum, default_value_t = EarthView::DEFAULT.normal_mips))]
+    pub normal_mips: NormalMips,
+    /// Strength of the sun's highlight on land (0 = matte land, the default; the mip report's
+    /// glossy-land variant sets it, so the highlight meets the relief).
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = EarthView::DEFAULT.land_specular))]
+    pub land_specular: f32,
 }
 
 impl EarthView {
@@ -104,6 +120,9 @@ impl EarthView {
         segments: None,
         specular: 0.35,
         mipmaps: true,
+        stencil: Stencil::DEFAULT,
+        normal_mips: NormalMips::DEFAULT,
+        land_specular: 0.0,
     };
 
     /// The Earth's orientation: turn longitude `view_lon` to face +z (the camera), then tilt
@@ -134,6 +153,47 @@ impl EarthView {
     /// World-space direction towards the sun: the sub-solar point, turned with the Earth.
     pub fn light(&self) -> DVec3 {
         self.model() * sphere::lat_lon_to_dir(self.sun_lat.to_radians(), self.sun_lon.to_radians())
+    }
+
+    /// The sub-solar point (degrees) whose mirror reflection on the smooth sphere at (`lat`,
+    /// `lon`) (degrees) reaches the eye, L = 2(N·V)N − V there: where to put the sun so the
+    /// highlight lands on a given place.
+    pub fn sun_for_glint(&self, lat: f64, lon: f64) -> (f64, f64) {
+        let model = self.model();
+        let n = model * sphere::lat_lon_to_dir(lat.to_radians(), lon.to_radians());
+        let v = (DVec3::new(0.0, 0.0, self.distance) - n).normalize();
+        let l = 2.0 * n.dot(v) * n - v;
+        let (slat, slon) = sphere::dir_to_lat_lon(model.transpose() * l);
+        (slat.to_degrees(), slon.to_degrees())
+    }
+
+    /// The three views the normal-map mip schemes are measured in (`report_normal_mips` and
+    /// Task #6's tests), `size`×`size` pixels: a close view from 1.5 radii with a 90° field of
+    /// view, Tibet and the Himalaya near the top limb at grazing angles; the default view;
+    /// and twice as far. Land is glossy (`land_specular` 0.5) and the sun is placed so its
+    /// highlight falls on the Himalaya (30° N, 86° E), where specular meets relief.
+    pub fn mip_views(size: u32) -> [(&'static str, EarthView); 3] {
+        let base = EarthView { width: size, height: size, land_specular: 0.5, ..EarthView::DEFAULT };
+        let close = EarthView { distance: 1.5, fov: 90.0, view_lat: 5.0, view_lon: 85.0, ..base.clone() };
+        let far = EarthView { distance: 2.0 * base.distance, ..base.clone() };
+        [("limb", close), ("default", base), ("far", far)].map(|(name, mut v)| {
+            (v.sun_lat, v.sun_lon) = v.sun_for_glint(30.0, 86.0);
+            (name, v)
+        })
+    }
+
+    /// The radius of the Earth's disc in pixels.
+    pub fn disc_radius_px(&self) -> f64 {
+        sphere::projected_radius_px(1.0, self.distance, self.fov.to_radians(), f64::from(self.height))
+    }
+
+    /// Whether pixel (`x`, `y`) lies inside the Earth's disc, at least `margin` pixels from
+    /// its silhouette (the camera looks at the centre, so the disc is centred in the image).
+    pub fn in_disc(&self, x: u32, y: u32, margin: f64) -> bool {
+        let r = self.disc_radius_px();
+        let (dx, dy) =
+            (f64::from(x) + 0.5 - f64::from(self.width) / 2.0, f64::from(y) + 0.5 - f64::from(self.height) / 2.0);
+        dx.hypot(dy) < r - margin
     }
 
     /// The Earth sphere's segment count (see `--segments`).
@@ -189,6 +249,8 @@ pub struct Globals {
     camera_pos: [f32; 4],
     /// Grey albedo, ambient, ocean specular strength, shininess.
     material: [f32; 4],
+    /// Land specular strength, three unused floats (std140 pads to a vec4 anyway).
+    surface: [f32; 4],
 }
 
 impl Globals {
@@ -208,6 +270,7 @@ impl Globals {
             camera_pos: [camera.eye.x, camera.eye.y, camera.eye.z, 1.0],
             // Shininess 60: a highlight a few degrees wide, like sunglint seen from orbit.
             material: [albedo, ambient, opts.specular, 60.0],
+            surface: [opts.land_specular, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -227,27 +290,33 @@ pub struct EarthTextures {
     pub colour: Arc<Image>,
     /// The water mask, 1 on the oceans (`R8G8B8A8_UNORM`, full mip chain).
     pub water: Arc<Image>,
+    /// LEAN mapping's moment textures ((B.x, B.y, M.xx, M.yy) and M.xy, half floats, full mip
+    /// chains), made only when the view asks for [`NormalMips::Lean`].
+    pub lean: Option<[Arc<Image>; 2]>,
     /// Trilinear: what the stage images use.
     trilinear: Arc<Sampler>,
     /// Bilinear on level 0 only: what the accuracy measurement (and `--no-mipmaps`) uses.
     level0: Arc<Sampler>,
 }
 
-/// Loads the height map, builds the normal map with `opts.exaggeration` and uploads it with
-/// the colour texture and the water mask, each with its mip chain.
+/// Loads the height map, builds the normal map with `opts.exaggeration` and `opts.stencil`
+/// and uploads it with the colour texture and the water mask, each with its mip chain (and
+/// LEAN's moment textures if `opts.normal_mips` is [`NormalMips::Lean`]).
 pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthTextures> {
     let assets = Path::new(ASSETS);
     let heights = texture::load_luma8(&assets.join("earth-topology.png"))?;
     let heights = HeightMap::from_gray8(&heights, normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)?;
     let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
-    let normal_map = NormalMap::from_height_map(&heights, &relief)?;
+    let normal_map = NormalMap::from_height_map_with(&heights, &relief, opts.stencil)?;
+    drop(heights);
     let normal_map_rgba = normal_map.to_rgba8();
     // Each texture gets its full mip chain, built on the CPU by the exact area filter in the
     // mode that suits its contents; level 0 goes up exactly as given. TRANSFER_SRC as well as
     // SAMPLED, so the tests can read each level back and compare it with the CPU's chain.
     let readable = vk::ImageUsageFlags::TRANSFER_SRC;
     // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read. Its
-    // mips average the vectors and renormalise them (a plain average would shorten them).
+    // mips average the vectors and renormalise them (a plain average would shorten them), and
+    // keep the average's length in alpha for Toksvig's scheme.
     let (normal_map_image, ms_n) = upload_with_mips(
         device,
         "earth normal map",
@@ -280,6 +349,22 @@ pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthText
         Sampler::new(device, "earth trilinear", SamplerDesc { address, ..SamplerDesc::LINEAR_MIPMAP_LINEAR })?;
     // max_lod 0: level 0 only, whatever the footprint.
     let level0 = Sampler::new(device, "earth bilinear level 0", SamplerDesc { address, ..SamplerDesc::LINEAR })?;
+    let lean = if opts.normal_mips == NormalMips::Lean {
+        let chains = LeanChains::build(&normal_map_rgba)?;
+        let size = chains.extent;
+        Some([
+            texture::upload_levels(
+                device,
+                "earth LEAN moments",
+                &chains.moments,
+                size,
+                vk::Format::R16G16B16A16_SFLOAT,
+            )?,
+            texture::upload_levels(device, "earth LEAN cross moment", &chains.cross, size, vk::Format::R16_SFLOAT)?,
+        ])
+    } else {
+        None
+    };
     Ok(EarthTextures {
         normal_map,
         normal_map_rgba,
@@ -287,6 +372,7 @@ pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthText
         normal_map_image,
         colour,
         water,
+        lean,
         trilinear,
         level0,
     })
@@ -303,35 +389,62 @@ pub enum Output {
     Normals,
 }
 
-/// The vertex shader, fragment shader and vertex layout for `frame` and `output`. Only the
-/// MikkTSpace variant carries a tangent per vertex.
-fn shaders_for(frame: TangentFrame, output: Output) -> (&'static [u32], &'static [u32], VertexLayout) {
+/// The vertex shader, fragment shader and vertex layout for `frame`, `output` and the
+/// normal-map mip scheme `mips` (which [`Output::Normals`] ignores: it reads level 0 only).
+/// Only the MikkTSpace variant carries a tangent per vertex.
+fn shaders_for(
+    frame: TangentFrame,
+    output: Output,
+    mips: NormalMips,
+) -> (&'static [u32], &'static [u32], VertexLayout) {
+    use shaders::*;
+    use NormalMips as M;
     use TangentFrame as F;
-    let frag = match (output, frame) {
-        (Output::Relief, F::Slide) => shaders::EARTH_FRAG_RELIEF_SLIDE,
-        (Output::Relief, F::StableOnb) => shaders::EARTH_FRAG_RELIEF_STABLE_ONB,
-        (Output::Relief, F::Analytic) => shaders::EARTH_FRAG_RELIEF_ANALYTIC,
-        (Output::Relief, F::MikkTSpace) => shaders::EARTH_FRAG_RELIEF_MIKKTSPACE,
-        (Output::Relief, F::Derivatives) => shaders::EARTH_FRAG_RELIEF_DERIVATIVES,
-        (Output::Earth, F::Slide) => shaders::EARTH_FRAG_EARTH_SLIDE,
-        (Output::Earth, F::StableOnb) => shaders::EARTH_FRAG_EARTH_STABLE_ONB,
-        (Output::Earth, F::Analytic) => shaders::EARTH_FRAG_EARTH_ANALYTIC,
-        (Output::Earth, F::MikkTSpace) => shaders::EARTH_FRAG_EARTH_MIKKTSPACE,
-        (Output::Earth, F::Derivatives) => shaders::EARTH_FRAG_EARTH_DERIVATIVES,
-        (Output::Normals, F::Slide) => shaders::EARTH_FRAG_NORMALS_SLIDE,
-        (Output::Normals, F::StableOnb) => shaders::EARTH_FRAG_NORMALS_STABLE_ONB,
-        (Output::Normals, F::Analytic) => shaders::EARTH_FRAG_NORMALS_ANALYTIC,
-        (Output::Normals, F::MikkTSpace) => shaders::EARTH_FRAG_NORMALS_MIKKTSPACE,
-        (Output::Normals, F::Derivatives) => shaders::EARTH_FRAG_NORMALS_DERIVATIVES,
+    let frag = match (output, mips, frame) {
+        (Output::Relief, M::Renormalize, F::Slide) => EARTH_FRAG_RELIEF_SLIDE,
+        (Output::Relief, M::Renormalize, F::StableOnb) => EARTH_FRAG_RELIEF_STABLE_ONB,
+        (Output::Relief, M::Renormalize, F::Analytic) => EARTH_FRAG_RELIEF_ANALYTIC,
+        (Output::Relief, M::Renormalize, F::MikkTSpace) => EARTH_FRAG_RELIEF_MIKKTSPACE,
+        (Output::Relief, M::Renormalize, F::Derivatives) => EARTH_FRAG_RELIEF_DERIVATIVES,
+        (Output::Relief, M::Toksvig, F::Slide) => EARTH_FRAG_RELIEF_SLIDE_TOKSVIG,
+        (Output::Relief, M::Toksvig, F::StableOnb) => EARTH_FRAG_RELIEF_STABLE_ONB_TOKSVIG,
+        (Output::Relief, M::Toksvig, F::Analytic) => EARTH_FRAG_RELIEF_ANALYTIC_TOKSVIG,
+        (Output::Relief, M::Toksvig, F::MikkTSpace) => EARTH_FRAG_RELIEF_MIKKTSPACE_TOKSVIG,
+        (Output::Relief, M::Toksvig, F::Derivatives) => EARTH_FRAG_RELIEF_DERIVATIVES_TOKSVIG,
+        (Output::Relief, M::Lean, F::Slide) => EARTH_FRAG_RELIEF_SLIDE_LEAN,
+        (Output::Relief, M::Lean, F::StableOnb) => EARTH_FRAG_RELIEF_STABLE_ONB_LEAN,
+        (Output::Relief, M::Lean, F::Analytic) => EARTH_FRAG_RELIEF_ANALYTIC_LEAN,
+        (Output::Relief, M::Lean, F::MikkTSpace) => EARTH_FRAG_RELIEF_MIKKTSPACE_LEAN,
+        (Output::Relief, M::Lean, F::Derivatives) => EARTH_FRAG_RELIEF_DERIVATIVES_LEAN,
+        (Output::Earth, M::Renormalize, F::Slide) => EARTH_FRAG_EARTH_SLIDE,
+        (Output::Earth, M::Renormalize, F::StableOnb) => EARTH_FRAG_EARTH_STABLE_ONB,
+        (Output::Earth, M::Renormalize, F::Analytic) => EARTH_FRAG_EARTH_ANALYTIC,
+        (Output::Earth, M::Renormalize, F::MikkTSpace) => EARTH_FRAG_EARTH_MIKKTSPACE,
+        (Output::Earth, M::Renormalize, F::Derivatives) => EARTH_FRAG_EARTH_DERIVATIVES,
+        (Output::Earth, M::Toksvig, F::Slide) => EARTH_FRAG_EARTH_SLIDE_TOKSVIG,
+        (Output::Earth, M::Toksvig, F::StableOnb) => EARTH_FRAG_EARTH_STABLE_ONB_TOKSVIG,
+        (Output::Earth, M::Toksvig, F::Analytic) => EARTH_FRAG_EARTH_ANALYTIC_TOKSVIG,
+        (Output::Earth, M::Toksvig, F::MikkTSpace) => EARTH_FRAG_EARTH_MIKKTSPACE_TOKSVIG,
+        (Output::Earth, M::Toksvig, F::Derivatives) => EARTH_FRAG_EARTH_DERIVATIVES_TOKSVIG,
+        (Output::Earth, M::Lean, F::Slide) => EARTH_FRAG_EARTH_SLIDE_LEAN,
+        (Output::Earth, M::Lean, F::StableOnb) => EARTH_FRAG_EARTH_STABLE_ONB_LEAN,
+        (Output::Earth, M::Lean, F::Analytic) => EARTH_FRAG_EARTH_ANALYTIC_LEAN,
+        (Output::Earth, M::Lean, F::MikkTSpace) => EARTH_FRAG_EARTH_MIKKTSPACE_LEAN,
+        (Output::Earth, M::Lean, F::Derivatives) => EARTH_FRAG_EARTH_DERIVATIVES_LEAN,
+        (Output::Normals, _, F::Slide) => EARTH_FRAG_NORMALS_SLIDE,
+        (Output::Normals, _, F::StableOnb) => EARTH_FRAG_NORMALS_STABLE_ONB,
+        (Output::Normals, _, F::Analytic) => EARTH_FRAG_NORMALS_ANALYTIC,
+        (Output::Normals, _, F::MikkTSpace) => EARTH_FRAG_NORMALS_MIKKTSPACE,
+        (Output::Normals, _, F::Derivatives) => EARTH_FRAG_NORMALS_DERIVATIVES,
     };
     // The fragment shader needs the position for the view vector (stage c) and for the
     // derivative frame; the vertex shader passes it on only then.
     let position = output == Output::Earth || frame == F::Derivatives;
     let vert = match (frame, position) {
-        (F::MikkTSpace, false) => shaders::EARTH_VERT_MIKKTSPACE,
-        (F::MikkTSpace, true) => shaders::EARTH_VERT_MIKKTSPACE_POSITION,
-        (_, false) => shaders::EARTH_VERT_UV,
-        (_, true) => shaders::EARTH_VERT_UV_POSITION,
+        (F::MikkTSpace, false) => EARTH_VERT_MIKKTSPACE,
+        (F::MikkTSpace, true) => EARTH_VERT_MIKKTSPACE_POSITION,
+        (_, false) => EARTH_VERT_UV,
+        (_, true) => EARTH_VERT_UV_POSITION,
     };
     let layout = match frame {
         F::MikkTSpace => VertexLayout::POSITION_NORMAL_UV_TANGENT,
@@ -389,15 +502,25 @@ pub fn render_earth_sphere(
     output: Output,
     repeats: usize,
 ) -> Result<(OffscreenTarget, Vec<f64>)> {
-    let (vert, frag, layout) = shaders_for(frame, output);
+    let (vert, frag, layout) = shaders_for(frame, output, opts.normal_mips);
     let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
     let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, &textures.normal_map_image);
-    let (format, globals, images) = match output {
+    let (format, globals, mut images) = match output {
         Output::Relief => (srgb, Globals::new(opts, 0.8, 0.02), vec![normals]),
         Output::Earth => (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
         Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
     };
-    let name = format!("earth {output:?} {}", frame.name());
+    // LEAN's moments follow the other textures (earth.frag's bindings say where).
+    if opts.normal_mips == NormalMips::Lean && output != Output::Normals {
+        let lean = textures.lean.as_ref().ok_or_else(|| {
+            Error::invalid(
+                "LEAN mapping",
+                "the textures were loaded without LEAN's moments: load them with normal_mips = lean",
+            )
+        })?;
+        images.extend(lean.iter());
+    }
+    let name = format!("earth {output:?} {} {}", frame.name(), opts.normal_mips.name());
     // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
     // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
     let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
@@ -415,6 +538,30 @@ pub fn render_stage(
     output: Output,
 ) -> Result<image::RgbaImage> {
     render_earth_sphere(device, opts, textures, opts.frame, output, 1)?.0.read_rgba8()
+}
+
+/// The supersampled reference of `output` in `opts`'s view: rendered `factor` times larger in
+/// both directions from level 0 only (bilinear, no mips) on the same mesh, then each
+/// `factor`×`factor` block averaged in linear light. `factor²` samples per pixel, each
+/// covering less than a texel wherever a pixel covers fewer than `factor` texels, and nothing
+/// owed to the mip chains: the truth every mip scheme is measured against, each with its own
+/// shading (`opts.normal_mips`; at level 0 renormalised and Toksvig shade alike).
+pub fn render_supersampled(
+    device: &Arc<Device>,
+    opts: &EarthView,
+    textures: &EarthTextures,
+    output: Output,
+    factor: u32,
+) -> Result<image::RgbaImage> {
+    let big = EarthView {
+        width: opts.width * factor,
+        height: opts.height * factor,
+        segments: Some(opts.earth_segments()?),
+        mipmaps: false,
+        ..opts.clone()
+    };
+    let img = render_stage(device, &big, textures, output)?;
+    texture::mip_chain::box_downsample_srgb(&img, factor)
 }
 
 /// The world-space normals the GPU computes with `frame` (RGBA32F; alpha 1 where the sphere

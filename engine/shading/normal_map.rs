@@ -18,16 +18,18 @@
 //!   (chord) between them. Past the pole the next texel is on the *opposite meridian*
 //!   (column + width/2), still Δφ away: walking north over the pole you come down the
 //!   other side. No clamping, no special value.
-//! * **East-west**: texels `k` columns either side, with `k` the smallest count for which
-//!   the baseline 2R·cos φ·sin(kΔλ) is at least the equator's baseline 2R·sin(Δλ). Near the
-//!   equator k = 1; towards the poles k grows, and within a texel of the pole it reaches a
-//!   quarter turn (the two samples are then a whole parallel's diameter apart). Texel
-//!   centres never lie on the pole (the nearest is half a texel away), so cos φ > 0 always.
+//! * **East-west**: samples along the row, s columns either side, with s chosen so the
+//!   baseline 2R·cos φ·sin(sΔλ) is as long as the north-south one: a stencil that is the same
+//!   size in both directions smooths the relief the same way in both (the [`Stencil`]s and
+//!   their measured errors are in [`crate::shading::stencil`]). Towards the poles s grows, and
+//!   within a few texels of the pole it reaches a quarter turn (the two samples are then a
+//!   whole parallel's diameter apart). Texel centres never lie on the pole (the nearest is
+//!   half a texel away), so cos φ > 0 always.
 //!
 //! Dividing by the chord (the samples' real straight-line distance) and not by the arc makes
-//! the difference *exact* for any height that varies linearly across the tangent plane:
-//! both samples are symmetric about the texel, so their offsets along the other two axes
-//! cancel.
+//! a symmetric difference *exact* for any height that varies linearly across the tangent
+//! plane: both samples are symmetric about the texel, so their offsets along the other two
+//! axes cancel.
 //!
 //! The **relief strength** is a vertical exaggeration: real heights in metres over the real
 //! Earth radius give slopes of at most a few percent at this resolution, far too subtle to
@@ -46,6 +48,7 @@
 use glam::{DVec3, Vec3};
 
 use crate::error::{Error, Result};
+use crate::shading::stencil::Stencil;
 
 /// The Earth's mean radius in metres (IUGG), the spacing scale of the Earth height map.
 pub const EARTH_RADIUS_M: f64 = 6_371_000.0;
@@ -134,6 +137,20 @@ impl HeightMap {
         let col = col.rem_euclid(w);
         self.metres[(row * w + col) as usize]
     }
+
+    /// The height `dcol` columns east and `drow` rows south of texel (`col`, `row`), continued
+    /// over the poles. Past a pole the neighbourhood comes down the opposite meridian, where
+    /// increasing longitude points the other way (seen from above the pole, the meridian is
+    /// one straight line and the two parallels circle the same way), so the column offset is
+    /// mirrored there: what is east of the texel stays east of it.
+    pub fn around(&self, col: u32, row: u32, dcol: i64, drow: i64) -> f32 {
+        let (c, r) = (i64::from(col), i64::from(row) + drow);
+        if r < 0 || r >= i64::from(self.height) {
+            self.at(c - dcol, r)
+        } else {
+            self.at(c + dcol, r)
+        }
+    }
 }
 
 /// Latitude and longitude (radians) of texel (`col`, `row`)'s centre.
@@ -176,9 +193,14 @@ pub struct NormalMap {
 }
 
 impl NormalMap {
-    /// Builds the normal map of `heights` wrapped on a sphere (see the module docs for the
-    /// spacing and the poles).
+    /// Builds the normal map of `heights` wrapped on a sphere with the default stencil,
+    /// [`Stencil::DEFAULT`] (see the module docs for the spacing and the poles).
     pub fn from_height_map(heights: &HeightMap, relief: &Relief) -> Result<Self> {
+        Self::from_height_map_with(heights, relief, Stencil::DEFAULT)
+    }
+
+    /// Builds the normal map of `heights` with the slopes estimated by `stencil`.
+    pub fn from_height_map_with(heights: &HeightMap, relief: &Relief, stencil: Stencil) -> Result<Self> {
         if !(relief.radius > 0.0 && relief.radius.is_finite()) {
             return Err(Error::invalid("relief radius", format!("{} must be positive", relief.radius)));
         }
@@ -189,23 +211,11 @@ impl NormalMap {
             ));
         }
         let (w, h) = (heights.width, heights.height);
-        let d_lat = std::f64::consts::PI / f64::from(h);
-        let d_lon = std::f64::consts::TAU / f64::from(w);
-        let r = relief.radius;
-        // North-south baseline: two rows apart along the meridian, measured as the chord.
-        let ns_baseline = 2.0 * r * d_lat.sin();
+        let s = relief.exaggeration;
         let mut normals = Vec::with_capacity(w as usize * h as usize);
         for row in 0..h {
-            let (lat, _) = texel_lat_lon(w, h, 0, row);
-            let (k, ew_baseline) = east_west_stencil(lat, d_lon, w, r);
-            for col in 0..w {
-                let (c, rw) = (i64::from(col), i64::from(row));
-                // Row − 1 is north (row 0 is the north pole's side).
-                let dh_north = f64::from(heights.at(c, rw - 1) - heights.at(c, rw + 1)) / ns_baseline;
-                let dh_east = f64::from(heights.at(c + k, rw) - heights.at(c - k, rw)) / ew_baseline;
-                let s = relief.exaggeration;
-                let n = DVec3::new(-s * dh_east, -s * dh_north, 1.0).normalize();
-                normals.push(n.as_vec3());
+            for (dh_east, dh_north) in stencil.row(w, h, row, relief.radius).row_slopes(heights, row) {
+                normals.push(DVec3::new(-s * dh_east, -s * dh_north, 1.0).normalize().as_vec3());
             }
         }
         Ok(NormalMap { width: w, height: h, normals })
@@ -232,17 +242,6 @@ impl NormalMap {
         let sum: f64 = self.normals.iter().map(|n| f64::from(encode(*n)[2])).sum();
         sum / (self.normals.len() as f64 * 255.0)
     }
-}
-
-/// The east-west stencil at latitude `lat`: the column offset `k` and the chord between the
-/// two samples (see the module docs).
-fn east_west_stencil(lat: f64, d_lon: f64, width: u32, radius: f64) -> (i64, f64) {
-    let cos_lat = lat.cos();
-    // Smallest k with cos φ · sin(kΔλ) ≥ sin(Δλ); a quarter turn at most (sin peaks at 90°).
-    let quarter = i64::from(width / 4).max(1);
-    let ratio = d_lon.sin() / cos_lat;
-    let k = if ratio >= 1.0 { quarter } else { ((ratio.asin() / d_lon).ceil() as i64).clamp(1, quarter) };
-    (k, 2.0 * radius * cos_lat * (k as f64 * d_lon).sin())
 }
 
 /// Samples an encoded normal map at (u, v) the way a `LINEAR` sampler with u `REPEAT` and
@@ -291,8 +290,12 @@ mod tests {
     #[test]
     fn a_plane_gives_flat_blue_texels() {
         let heights = HeightMap::from_fn(W, H, |_, _| 123.0).unwrap();
+        for stencil in Stencil::ALL {
+            // Every stencil is made of pairs of differences, so a constant gives exactly zero.
+            let map = NormalMap::from_height_map_with(&heights, &relief(50.0), stencil).unwrap();
+            assert!(map.normals.iter().all(|n| *n == Vec3::Z), "{}", stencil.name());
+        }
         let map = NormalMap::from_height_map(&heights, &relief(50.0)).unwrap();
-        assert!(map.normals.iter().all(|n| *n == Vec3::Z));
         let img = map.to_rgba8();
         // 0.5 * 255 = 127.5 rounds to 128: 8 bits cannot store exactly 0.5.
         assert!(img.pixels().all(|p| p.0 == [128, 128, 255, 255]));
@@ -305,19 +308,23 @@ mod tests {
     fn a_north_south_ramp_gives_its_analytic_slope_at_every_latitude() {
         // h = a·R·sin(φ): the height along the meridian; in the tangent plane its slope to
         // the north is dh/ds = a·cos φ (s = R φ). Central differences over the chord are exact
-        // for sin: (sin(φ+Δ) − sin(φ−Δ)) / (2 sin Δ) = cos φ.
+        // for sin: (sin(φ+Δ) − sin(φ−Δ)) / (2 sin Δ) = cos φ, for Δ one row and two rows alike,
+        // and every stencil's north-south part is made of such differences (Scharr's three
+        // columns see the same values, its weights add up to 1).
         let (a, s) = (0.01, 20.0);
         let r = relief(s);
         let heights = HeightMap::from_fn(W, H, |lat, _| a * r.radius * lat.sin()).unwrap();
-        let map = NormalMap::from_height_map(&heights, &r).unwrap();
-        // Every row, the pole rows too: their neighbour over the pole (opposite meridian,
-        // same latitude) is exactly where sin(φ) continues on the great circle.
-        for row in 0..H {
-            let (lat, _) = texel_lat_lon(W, H, 0, row);
-            let want = DVec3::new(0.0, -s * a * lat.cos(), 1.0).normalize().as_vec3();
-            for col in 0..W {
-                let got = map.at(col, row);
-                assert!((got - want).length() < 2e-6, "row {row} col {col}: {got} != {want}");
+        for stencil in Stencil::ALL {
+            let map = NormalMap::from_height_map_with(&heights, &r, stencil).unwrap();
+            // Every row, the pole rows too: their neighbour over the pole (opposite meridian,
+            // same latitude) is exactly where sin(φ) continues on the great circle.
+            for row in 0..H {
+                let (lat, _) = texel_lat_lon(W, H, 0, row);
+                let want = DVec3::new(0.0, -s * a * lat.cos(), 1.0).normalize().as_vec3();
+                for col in 0..W {
+                    let got = map.at(col, row);
+                    assert!((got - want).length() < 2e-6, "{} row {row} col {col}: {got} != {want}", stencil.name());
+                }
             }
         }
     }
@@ -325,26 +332,45 @@ mod tests {
     #[test]
     fn an_east_west_ramp_gives_its_analytic_slope() {
         // h = A·sin λ: slope to the east dh/ds = A·cos λ / (R cos φ), which grows towards the
-        // poles; the chord baseline reproduces it exactly for every stencil width k.
+        // poles; the chord baseline reproduces it exactly for every whole-column offset k.
+        // The matched and five-point stencils interpolate fractional offsets with a cubic,
+        // which misses A·sin by at most A·(9/16)·Δλ⁴/4! per value (Lagrange's remainder; the
+        // fourth derivative of sin is at most 1 and |(t+1)t(t−1)(t−2)| ≤ 9/16 on [0, 1]):
+        // their bound is what the row's weights make of that. Scharr averages three rows of
+        // different cos φ and is not exact here; its bound is the analytic fields' test in
+        // `parvo::measure::relief_truth`.
         let (amp, s) = (2.0, 3.0);
         let r = relief(s);
         let heights = HeightMap::from_fn(W, H, |_, lon| amp * lon.sin()).unwrap();
-        let map = NormalMap::from_height_map(&heights, &r).unwrap();
-        for row in 0..H {
-            let (lat, _) = texel_lat_lon(W, H, 0, row);
-            for col in 0..W {
-                let (_, lon) = texel_lat_lon(W, H, col, row);
-                let slope = amp * lon.cos() / (r.radius * lat.cos());
-                let got = map.at(col, row);
-                let east_slope = -f64::from(got.x / got.z) / s;
-                assert!(
-                    (east_slope - slope).abs() < 1e-5 * slope.abs().max(1e-3),
-                    "row {row} col {col}: {east_slope} != {slope}"
-                );
-                // sin λ has no single value at the poles (every longitude meets there), so the
-                // pole rows see a north-south difference over the pole; elsewhere it is zero.
-                if row != 0 && row != H - 1 {
-                    assert!(got.y.abs() < 1e-6, "row {row} col {col}: {got}");
+        let d_lon = std::f64::consts::TAU / f64::from(W);
+        let interpolation = amp * 9.0 / 16.0 * d_lon.powi(4) / 24.0;
+        for stencil in [Stencil::WideK, Stencil::NearestK, Stencil::Matched, Stencil::FivePoint] {
+            let map = NormalMap::from_height_map_with(&heights, &r, stencil).unwrap();
+            for row in 0..H {
+                let (lat, _) = texel_lat_lon(W, H, 0, row);
+                let bound = stencil.row(W, H, row, r.radius).slope_bound(2.0 * interpolation);
+                for col in 0..W {
+                    let (_, lon) = texel_lat_lon(W, H, col, row);
+                    let slope = amp * lon.cos() / (r.radius * lat.cos());
+                    let got = map.at(col, row);
+                    let east_slope = -f64::from(got.x / got.z) / s;
+                    let tolerance = if stencil.exact_for_linear_heights() {
+                        1e-5 * slope.abs().max(1e-3)
+                    } else {
+                        bound + 1e-5 * slope.abs().max(1e-3)
+                    };
+                    assert!(
+                        (east_slope - slope).abs() < tolerance,
+                        "{} row {row} col {col}: {east_slope} != {slope} (tolerance {tolerance})",
+                        stencil.name()
+                    );
+                    // sin λ has no single value at the poles (every longitude meets there), so
+                    // rows whose stencil reaches over a pole (two rows for the five-point one)
+                    // see a north-south difference there; elsewhere it is zero.
+                    let pole = !(2..H - 2).contains(&row);
+                    if !pole {
+                        assert!(got.y.abs() < 1e-6, "{} row {row} col {col}: {got}", stencil.name());
+                    }
                 }
             }
         }
@@ -360,26 +386,53 @@ mod tests {
         };
         let values: Vec<f32> = (0..W * H).map(|_| (next() * 50.0) as f32).collect();
         let heights = HeightMap::new(W, H, values).unwrap();
-        let map = NormalMap::from_height_map(&heights, &relief(1.0)).unwrap();
-        for (i, n) in map.normals.iter().enumerate() {
-            assert!(n.is_finite() && (n.length() - 1.0).abs() < 1e-6 && n.z > 0.0, "texel {i}: {n}");
-        }
-        // The pole rows use the widest stencil, a whole parallel's diameter 2R·cos φ0 with
-        // φ0 half a texel from the pole, and the north-south chord 2R·sin(Δφ). Heights differ by
-        // at most 50 m, which bounds the tilt. A naive one-column stencil would have a baseline
-        // sin(Δλ) times shorter, and allow tilts about 10 times steeper on this grid.
-        let d_lat = std::f64::consts::PI / f64::from(H);
         let (r, max_dh) = (relief(1.0).radius, 50.0);
-        let east = max_dh / (2.0 * r * (d_lat / 2.0).sin());
-        let north = max_dh / (2.0 * r * d_lat.sin());
-        let limit = east.hypot(north);
-        for col in 0..W {
-            for row in [0, H - 1] {
-                let n = map.at(col, row);
-                let tan_tilt = f64::from((n.x * n.x + n.y * n.y).sqrt() / n.z);
-                assert!(tan_tilt <= limit * (1.0 + 1e-5), "pole texel ({col},{row}) tilts {tan_tilt} > {limit}");
+        // A naive one-column stencil at the pole row: a baseline of 2R·cos φ0·sin Δλ with φ0
+        // half a row from the pole, about 10 times shorter than the north-south one on this
+        // grid, so tilts about 10 times steeper.
+        let d_lat = std::f64::consts::PI / f64::from(H);
+        let naive = max_dh / (2.0 * r * (d_lat / 2.0).sin() * (std::f64::consts::TAU / f64::from(W)).sin());
+        for stencil in Stencil::ALL {
+            let map = NormalMap::from_height_map_with(&heights, &relief(1.0), stencil).unwrap();
+            for (i, n) in map.normals.iter().enumerate() {
+                assert!(
+                    n.is_finite() && (n.length() - 1.0).abs() < 1e-6 && n.z > 0.0,
+                    "{} texel {i}: {n}",
+                    stencil.name()
+                );
+            }
+            // Heights differ by at most 50 m, so each pair differs by at most that: the sums of
+            // the row's absolute weights bound the tilt. Every stencil widens towards the pole
+            // (a quarter turn, a whole parallel's diameter, at the pole row), so the bound stays
+            // well below the naive one.
+            for row in [0, 1, H - 2, H - 1] {
+                let limit = stencil.row(W, H, row, r).slope_bound(max_dh);
+                if row == 0 || row == H - 1 {
+                    assert!(limit < naive / 3.0, "{} row {row}: bound {limit} against naive {naive}", stencil.name());
+                }
+                for col in 0..W {
+                    let n = map.at(col, row);
+                    let tan_tilt = f64::from((n.x * n.x + n.y * n.y).sqrt() / n.z);
+                    assert!(
+                        tan_tilt <= limit * (1.0 + 1e-5),
+                        "{}: pole texel ({col},{row}) tilts {tan_tilt} > {limit}",
+                        stencil.name()
+                    );
+                }
             }
         }
+    }
+
+    #[test]
+    fn over_the_pole_east_stays_east() {
+        // Seen from above the north pole, texel (c, 0) and its neighbour over the pole,
+        // (c + W/2, 0), lie on one straight meridian; the direction of increasing longitude is
+        // opposite on the two sides, so a step east from the far point is a step *down* in column.
+        let heights = HeightMap::from_fn(W, H, |lat, lon| 1000.0 * lat + lon).unwrap();
+        let (c, half) = (5u32, W as i64 / 2);
+        assert_eq!(heights.around(c, 0, 2, -1), heights.at(c as i64 + half - 2, 0));
+        assert_eq!(heights.around(c, H - 1, 3, 2), heights.at(c as i64 + half - 3, H as i64 - 2));
+        assert_eq!(heights.around(c, 4, 3, 1), heights.at(c as i64 + 3, 5));
     }
 
     #[test]

@@ -88,9 +88,11 @@ pub enum FilterMode {
     Unorm,
     /// sRGB colour (`*_SRGB`): decode to linear light, average, encode again. Alpha is linear.
     Srgb,
-    /// A tangent-space normal map in `*_UNORM`: decode `n = 2c − 1`, average, renormalise,
-    /// encode `c = (n + 1) / 2`. The length before renormalising (< 1 where normals disagree)
-    /// is kept in the chain as a roughness measure (Toksvig).
+    /// A tangent-space normal map in `*_UNORM`: decode `n = 2c − 1` and renormalise each
+    /// texel (so 8-bit rounding alone never shortens an average), average, renormalise,
+    /// encode `c = (n + 1) / 2`. The length of the average before renormalising (< 1 where
+    /// the normals disagree) is Toksvig's roughness measure: the encoded levels carry it in
+    /// alpha (255 = all normals alike), whatever alpha the source had.
     NormalMap,
 }
 
@@ -99,7 +101,8 @@ pub enum FilterMode {
 pub struct MipLevel {
     /// Width, height and depth in texels.
     pub extent: [u32; 3],
-    /// Texel values in linear light (sRGB decoded; normal maps as unnormalised vectors, `w` alpha).
+    /// Texel values in linear light (sRGB decoded; normal maps as averaged unit vectors, not
+    /// renormalised, `w` 1).
     pub texels: Vec<[f32; 4]>,
 }
 
@@ -146,6 +149,33 @@ pub fn linear_to_srgb(linear: f32) -> u8 {
 /// A linear value 0..=1 to the nearest 8-bit UNORM code.
 pub fn unorm_to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Shrinks `img` by a whole `factor` in both directions, each output pixel the mean of its
+/// `factor`×`factor` block in linear light (sRGB decoded, averaged, encoded; alpha averaged
+/// as is): the area filter for supersampled references, which are rendered `factor` times
+/// larger and so hold `factor²` samples per pixel. The size must be a multiple of `factor`.
+pub fn box_downsample_srgb(img: &image::RgbaImage, factor: u32) -> Result<image::RgbaImage> {
+    let (w, h) = img.dimensions();
+    if factor == 0 || w % factor != 0 || h % factor != 0 {
+        return Err(Error::invalid("supersampled image", format!("{w}x{h} is not a multiple of {factor}")));
+    }
+    let table: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));
+    let n = f64::from(factor * factor);
+    Ok(image::RgbaImage::from_fn(w / factor, h / factor, |x, y| {
+        let mut acc = [0.0f64; 4];
+        for dy in 0..factor {
+            for dx in 0..factor {
+                let p = img.get_pixel(x * factor + dx, y * factor + dy);
+                for c in 0..3 {
+                    acc[c] += f64::from(table[usize::from(p[c])]);
+                }
+                acc[3] += f64::from(p[3]) / 255.0;
+            }
+        }
+        let [r, g, b, a] = acc.map(|v| (v / n) as f32);
+        image::Rgba([linear_to_srgb(r), linear_to_srgb(g), linear_to_srgb(b), unorm_to_u8(a)])
+    }))
 }
 
 /// Exact area weights for resampling one axis of `src` texels down to `dst` texels.
@@ -251,7 +281,15 @@ fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
             }
             FilterMode::NormalMap => {
                 let n = |c: u8| f32::from(c) / 255.0 * 2.0 - 1.0;
-                [n(t[0]), n(t[1]), n(t[2]), f32::from(t[3]) / 255.0]
+                let (x, y, z) = (n(t[0]), n(t[1]), n(t[2]));
+                // A code triple is a unit vector only to 8-bit precision (|n| within about
+                // 0.007 of 1); renormalised, a patch of equal normals averages to length 1.
+                let len = (x * x + y * y + z * z).sqrt();
+                if len > 0.0 {
+                    [x / len, y / len, z / len, 1.0]
+                } else {
+                    [0.0, 0.0, 1.0, 1.0]
+                }
             }
         })
         .collect()
@@ -304,7 +342,8 @@ impl MipChain {
                 FilterMode::NormalMap => {
                     let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
                     let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
-                    out.extend([c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(t[3])]);
+                    // Alpha: the length of the mean normal, Toksvig's measure (1 = no spread).
+                    out.extend([c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(len)]);
                 }
             }
         }
