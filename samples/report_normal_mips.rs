@@ -61,11 +61,15 @@ fn main() -> ExitCode {
             .map(|m| Series { label: m.name().into(), points: Vec::new(), line: true })
             .chain(std::iter::once(Series { label: "level 0 only".into(), points: Vec::new(), line: true }))
             .collect();
-        // Textures do not depend on the view; LEAN's moments are loaded too, so every scheme
-        // can be drawn from one set.
+        // One set of textures for every view and scheme: LEAN's moments too, and every level 0
+        // (the truth reads them).
         let textures = load_textures(
             &device,
-            &EarthView { normal_mips: NormalMips::Lean, ..EarthView::mip_views(args.size)[0].1.clone() },
+            &EarthView {
+                normal_mips: NormalMips::Lean,
+                full_resolution: true,
+                ..EarthView::mip_views(args.size)[0].1.clone()
+            },
         )?;
         println!("{:<8} {:<12} {:>9} {:>8}", "view", "scheme", "flip", "gpu_ms");
         for (name, view) in EarthView::mip_views(args.size) {

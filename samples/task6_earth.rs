@@ -24,7 +24,8 @@
 //! latitude (`--stencil`, `parvo::shading::stencil`): the same relief east-west and
 //! north-south. All three textures get a full mip chain built on the CPU
 //! (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the normal map averaged
-//! and renormalised, the mask averaged) and are sampled trilinearly, so the coastlines towards
+//! and renormalised, the mask averaged), made and uploaded a few rows at a time
+//! (`parvo::texture::upload_streamed`), and are sampled trilinearly, so the coastlines towards
 //! the limb, where one pixel covers many texels, do not alias. The normal map's levels also
 //! keep how much the normals inside them disagree, and the shader turns that into a wider
 //! highlight and a softer diffuse term (Toksvig; `--normal-mips`,
@@ -52,6 +53,9 @@
 //! * `--no-mipmaps --width 300 --height 300`: level 0 only; the coastlines and the relief
 //!   near the limb break into noise (one pixel now covers about three colour texels at the
 //!   centre, and the bilinear filter reads only four of them).
+//! * `--width 400 --height 400`: the program says the colour map now starts at level 1
+//!   (2048×1024): no pixel covers fewer than 2.2 of its texels, so level 0 would never be
+//!   read and is not uploaded (`EarthView::top_level`; `--full-resolution` keeps it).
 //! * `--stencil wide_k`: the normal map as it was made before, east-west slopes over twice
 //!   the north-south distance near the equator; the Himalaya's east-west ridges soften.
 //! * `--land-specular 0.5 --distance 4.8 --sun-lat 45 --sun-lon 96`: glossy land seen from
@@ -96,15 +100,19 @@ fn main() -> ExitCode {
         let textures = load_textures(&device, opts)?;
         println!(
             "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
-            textures.normal_map.width,
-            textures.normal_map.height,
+            textures.normal_map_rgba.width(),
+            textures.normal_map_rgba.height(),
             opts.exaggeration,
-            textures.normal_map.mean_blue()
+            textures.mean_blue
         );
         println!(
-            "mip chains of the normal map, colour and water mask built on the CPU in {:.0} ms{}",
+            "mip chains of the normal map, colour and water mask built and uploaded in {:.0} ms{}; colour from level {} ({}x{}), water mask from level {} (the finest levels this view reads)",
             textures.mip_ms,
-            if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
+            if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" },
+            textures.colour_top_level,
+            textures.colour.desc.extent.width,
+            textures.colour.desc.extent.height,
+            textures.water_top_level
         );
         lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
         println!("tangent frame: {}", opts.frame.name());
@@ -158,32 +166,57 @@ mod tests {
         assert_clean(&device);
     }
 
-    /// Every texture goes up with its whole mip chain, level for level as the CPU built it, and
+    /// Every texture goes up with its whole mip chain, level for level as the CPU built it (the
+    /// streamed upload makes the same bytes as `MipChain::build`), the mask as its red channel;
+    /// a view that reads no fine levels gets the same chain from its first needed level; and
     /// the normal map's small levels are renormalised (a plain average would shorten them).
     #[test]
     fn earth_textures_are_uploaded_with_full_mip_chains() {
         use parvo::texture::mip_chain::{self, FilterMode, MipChain};
         let device = lavapipe();
         let opts = small(64, 64);
-        let textures = load_textures(&device, &opts).unwrap();
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..opts.clone() }).unwrap();
+        // At 64×64 a pixel covers about 14 colour texels at the least (0.0143 radians of arc at
+        // the centre, 686 texels per radian): the chain can start at level 3 (8 texels, less 5 %).
+        let reduced = load_textures(&device, &opts).unwrap();
+        assert_eq!((reduced.colour_top_level, reduced.water_top_level), (3, 2));
         let assets = std::path::Path::new(ASSETS);
         let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg")).unwrap();
         let water = parvo::texture::load_rgba8(&assets.join("earth-water.png")).unwrap();
+        let red = |rgba: &[u8]| rgba.iter().step_by(4).copied().collect::<Vec<u8>>();
         let cases = [
-            (&textures.normal_map_image, &textures.normal_map_rgba, FilterMode::NormalMap, 12),
-            (&textures.colour, &colour, FilterMode::Srgb, 13),
-            (&textures.water, &water, FilterMode::Unorm, 11),
+            (
+                &textures.normal_map_image,
+                &textures.normal_map_image,
+                0,
+                &textures.normal_map_rgba,
+                FilterMode::NormalMap,
+                12,
+            ),
+            (&textures.colour, &reduced.colour, 3, &colour, FilterMode::Srgb, 13),
+            (&textures.water, &reduced.water, 2, &water, FilterMode::Unorm, 11),
         ];
         let read =
             |image, level| mip_chain::read_level(&device, image, level, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        for (image, level0, mode, levels) in cases {
+        for (image, reduced_image, top, level0, mode, levels) in cases {
+            let name = &image.desc.name;
+            // The mask is one channel: compare with the chain's red channel.
+            let want = |bytes: Vec<u8>| if image.desc.format == vk::Format::R8_UNORM { red(&bytes) } else { bytes };
             // 2048×1024: 12 levels; 4096×2048: 13; 1600×800: 11 (floor(log2(1600)) + 1).
-            assert_eq!(image.desc.mip_levels, levels, "{}", image.desc.name);
-            assert_eq!(read(image, 0).unwrap(), level0.as_raw().as_slice(), "{}: level 0", image.desc.name);
+            assert_eq!(image.desc.mip_levels, levels, "{name}");
+            assert_eq!(read(image, 0).unwrap(), want(level0.as_raw().clone()), "{name}: level 0");
             let chain = MipChain::build(level0.as_raw(), [level0.width(), level0.height(), 1], mode).unwrap();
             for level in [3, levels - 1] {
                 let got = read(image, level).unwrap();
-                assert_eq!(got, chain.level_bytes(level as usize), "{}: level {level}", image.desc.name);
+                assert_eq!(got, want(chain.level_bytes(level as usize)), "{name}: level {level}");
+            }
+            assert_eq!(reduced_image.desc.mip_levels, levels - top, "{name}: reduced");
+            for level in [0, levels - top - 1] {
+                let got = read(reduced_image, level).unwrap();
+                // Level 0 goes up as given; the others as the chain encodes them.
+                let l = (level + top) as usize;
+                let expected = if l == 0 { level0.as_raw().clone() } else { chain.level_bytes(l) };
+                assert_eq!(got, want(expected), "{name}: reduced level {level}");
             }
         }
         // Level 4 of the normal map (128×64, each texel the mean of 16×16): unit vectors to 8-bit
@@ -202,7 +235,37 @@ mod tests {
             longest_miss <= 3f32.sqrt() / 255.0 + 1e-5,
             "normal map level 4: a texel is {longest_miss} off unit length"
         );
-        drop(textures);
+        drop((textures, reduced));
+        assert_clean(&device);
+    }
+
+    /// Issue 12: leaving out the levels a view never reads loses nothing visible. At each
+    /// size stage c rendered from textures that start at the view's first needed level
+    /// (`EarthView::top_level`) is compared with stage c from the whole chains (stage b reads
+    /// only the normal map, which is always whole).
+    ///
+    /// The levels left out are exactly those no pixel's footprint reaches, and the GPU picks a
+    /// level from the footprint relative to the texture's size, so the reduced render reads the
+    /// same texels with the same weights: measured identical (mean FLIP 0 over the disc) at 400,
+    /// 256 and 128 pixels on lavapipe, where the colour map starts at level 1, 1 and 2. Leaving
+    /// out one level more measured 0.0077, 0.0014 and 0.0017; 0.0005 catches that and leaves
+    /// room for another CPU's rounding in a few pixels.
+    #[test]
+    fn leaving_out_unread_levels_loses_nothing_visible() {
+        use parvo::measure::metrics::flip_mean_where;
+        let device = lavapipe();
+        let whole = load_textures(&device, &EarthView { full_resolution: true, ..EarthView::DEFAULT }).unwrap();
+        for (size, top) in [(400, 1), (256, 1), (128, 2)] {
+            let opts = small(size, size);
+            let reduced = load_textures(&device, &opts).unwrap();
+            assert_eq!(reduced.colour_top_level, top, "{size} px");
+            let want = render_stage(&device, &opts, &whole, Output::Earth).unwrap();
+            let got = render_stage(&device, &opts, &reduced, Output::Earth).unwrap();
+            let flip = flip_mean_where(&want, &got, |x, y| opts.in_disc(x, y, 0.0));
+            eprintln!("{size} px: colour from level {top}, mean FLIP over the disc {flip:.5}");
+            assert!(flip < 0.0005, "{size} px: mean FLIP {flip}");
+        }
+        drop(whole);
         assert_clean(&device);
     }
 
@@ -222,7 +285,8 @@ mod tests {
         use parvo::{FilterMode, MipChain};
         let device = lavapipe();
         let opts = small(256, 256);
-        let textures = load_textures(&device, &opts).unwrap();
+        // Level 0 of every texture: the references below read it.
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..opts.clone() }).unwrap();
         let render = |o: &EarthView| render_stage(&device, o, &textures, Output::Earth).unwrap();
         let mipmapped = render(&opts);
         let level0_only = render(&EarthView { mipmaps: false, ..opts.clone() });
@@ -372,7 +436,8 @@ mod tests {
         use parvo::shading::normal_mips::NormalMips;
         let device = lavapipe();
         let [_, _, (_, far)] = EarthView::mip_views(160);
-        let textures = load_textures(&device, &far).unwrap();
+        // The truth samples level 0 of every texture.
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..far.clone() }).unwrap();
         let flip = |mips| {
             let v = EarthView { normal_mips: mips, ..far.clone() };
             let truth = render_supersampled(&device, &v, &textures, Output::Earth, 8).unwrap();

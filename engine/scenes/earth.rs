@@ -101,6 +101,10 @@ pub struct EarthView {
     /// glossy-land variant sets it, so the highlight meets the relief).
     #[cfg_attr(feature = "cli", arg(long, default_value_t = EarthView::DEFAULT.land_specular))]
     pub land_specular: f32,
+    /// Upload the colour map and the water mask from their level 0 whatever the view needs
+    /// (by default levels finer than any pixel reads are left out; see `top_level`).
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub full_resolution: bool,
 }
 
 impl EarthView {
@@ -123,6 +127,7 @@ impl EarthView {
         stencil: Stencil::DEFAULT,
         normal_mips: NormalMips::DEFAULT,
         land_specular: 0.0,
+        full_resolution: false,
     };
 
     /// The Earth's orientation: turn longitude `view_lon` to face +z (the camera), then tilt
@@ -194,6 +199,64 @@ impl EarthView {
         let (dx, dy) =
             (f64::from(x) + 0.5 - f64::from(self.width) / 2.0, f64::from(y) + 0.5 - f64::from(self.height) / 2.0);
         dx.hypot(dy) < r - margin
+    }
+
+    /// The fewest texels of a `tex_width`×`tex_height` equirectangular texture that one pixel
+    /// of this view covers, anywhere on the disc, as the GPU measures it to choose a mip level.
+    ///
+    /// For every fourth pixel (in x and y) the rays through it and its right and lower
+    /// neighbours hit the sphere at three texture coordinates; the differences, in texels, are
+    /// the derivatives (∂u/∂x, ∂v/∂x) and (∂u/∂y, ∂v/∂y). Vulkan lets a GPU approximate the
+    /// footprint ρ = max(|∂(u,v)/∂x|, |∂(u,v)/∂y|) by anything from max(|∂u/∂x|, |∂v/∂x|, …)
+    /// up, so that lower bound is what is taken, and its minimum over the disc is returned. The
+    /// smallest footprint is near the disc's centre, the point nearest the eye and facing it;
+    /// at the default view (800 px, 2.4 radii, 50°) one pixel there spans
+    /// (2.4 − 1)·2·tan 25° / 800 = 0.00163 radians of arc, and the 4096×2048 colour map has
+    /// 2048/π = 652 texels per radian north-south and 4096/(2π·cos 18°) = 686 east-west: about
+    /// 1.1 texels per pixel.
+    pub fn min_texels_per_pixel(&self, tex_width: u32, tex_height: u32) -> f64 {
+        let (camera, to_local) = (self.camera(), self.model().transpose());
+        let uv = |x: f64, y: f64| {
+            let (origin, dir) = camera.pixel_ray(x, y, self.width, self.height);
+            sphere::ray_unit_sphere(to_local * origin, to_local * dir).map(sphere::dir_to_uv)
+        };
+        let (tw, th) = (f64::from(tex_width), f64::from(tex_height));
+        // u wraps at the date line: a difference of 0.99 is really −0.01.
+        let du = |a: f64, b: f64| {
+            let d = b - a;
+            (d - d.round()) * tw
+        };
+        let mut fewest = f64::INFINITY;
+        for y in (0..self.height).step_by(4) {
+            for x in (0..self.width).step_by(4) {
+                let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                let (Some(c), Some(r), Some(d)) = (uv(px, py), uv(px + 1.0, py), uv(px, py + 1.0)) else { continue };
+                let along_x = du(c.0, r.0).abs().max(((r.1 - c.1) * th).abs());
+                let along_y = du(c.0, d.0).abs().max(((d.1 - c.1) * th).abs());
+                fewest = fewest.min(along_x.max(along_y));
+            }
+        }
+        fewest
+    }
+
+    /// The first mip level of a `tex_width`×`tex_height` texture this view reads: the largest
+    /// l with 2^l texels per pixel everywhere, less 5 % (the GPU keeps the level of detail to
+    /// `mipmapPrecisionBits` fractional bits, 4 on lavapipe: steps of 2^(1/16) = 1.044). The
+    /// levels above it are never sampled, so they need not be uploaded: at the default 800 px
+    /// the minimum is 1.1 texels per pixel of the colour map and level 0 stays; at 400 px it is
+    /// about 2.2 and the chain starts at level 1 (2048×1024, a quarter of the memory). Always 0
+    /// with `--no-mipmaps` (which reads level 0) and `--full-resolution`.
+    pub fn top_level(&self, tex_width: u32, tex_height: u32) -> u32 {
+        if !self.mipmaps || self.full_resolution {
+            return 0;
+        }
+        let fewest = self.min_texels_per_pixel(tex_width, tex_height) / 1.05;
+        let levels = crate::texture::mip_chain::level_count(tex_width, tex_height, 1);
+        if fewest >= 1.0 {
+            (fewest.log2().floor() as u32).min(levels - 1)
+        } else {
+            0
+        }
     }
 
     /// The Earth sphere's segment count (see `--segments`).
@@ -278,17 +341,24 @@ impl Globals {
 /// The normal map (generated here from the height map) and the Earth textures on the GPU,
 /// each with its full mip chain.
 pub struct EarthTextures {
-    /// The tangent-space normal map, as generated.
-    pub normal_map: NormalMap,
-    /// The same, encoded to 8 bits: exactly what the GPU samples at mip level 0.
+    /// The tangent-space normal map, encoded to 8 bits: exactly what the GPU samples at mip
+    /// level 0. (The unit vectors it was made from, 12 bytes a texel, are not kept.)
     pub normal_map_rgba: image::RgbaImage,
-    /// CPU milliseconds spent building the three mip chains (not counting file decoding).
+    /// The normal map's mean blue (see [`NormalMap::mean_blue`]).
+    pub mean_blue: f64,
+    /// Milliseconds spent building the three mip chains and uploading them (not counting
+    /// file decoding).
     pub mip_ms: f64,
+    /// The colour map's first uploaded level ([`EarthView::top_level`]): the image's level 0
+    /// is level `colour_top_level` of the 4096×2048 original.
+    pub colour_top_level: u32,
+    /// The water mask's first uploaded level.
+    pub water_top_level: u32,
     /// The normal map on the GPU (`R8G8B8A8_UNORM`, full mip chain).
     pub normal_map_image: Arc<Image>,
-    /// The Blue Marble colour (`R8G8B8A8_SRGB`, full mip chain).
+    /// The Blue Marble colour (`R8G8B8A8_SRGB`, its mip chain from `colour_top_level`).
     pub colour: Arc<Image>,
-    /// The water mask, 1 on the oceans (`R8G8B8A8_UNORM`, full mip chain).
+    /// The water mask, 1 on the oceans (`R8_UNORM`, its mip chain from `water_top_level`).
     pub water: Arc<Image>,
     /// LEAN mapping's moment textures ((B.x, B.y, M.xx, M.yy) and M.xy, half floats, full mip
     /// chains), made only when the view asks for [`NormalMips::Lean`].
@@ -302,18 +372,27 @@ pub struct EarthTextures {
 /// Loads the height map, builds the normal map with `opts.exaggeration` and `opts.stencil`
 /// and uploads it with the colour texture and the water mask, each with its mip chain (and
 /// LEAN's moment textures if `opts.normal_mips` is [`NormalMips::Lean`]).
+///
+/// Memory: one texture at a time, each decoded, uploaded with [`texture::upload_streamed`]
+/// (its levels made and sent a few rows at a time, never a whole level in `f32`) and its
+/// decoded pixels freed before the next file is read. The colour map and the mask start at
+/// the first level the view reads ([`EarthView::top_level`]); the normal map is always whole,
+/// as the accuracy measurements sample its level 0.
 pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthTextures> {
     let assets = Path::new(ASSETS);
-    let heights = texture::load_luma8(&assets.join("earth-topology.png"))?;
-    let heights = HeightMap::from_gray8(&heights, normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)?;
-    let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
-    let normal_map = NormalMap::from_height_map_with(&heights, &relief, opts.stencil)?;
-    drop(heights);
-    let normal_map_rgba = normal_map.to_rgba8();
-    // Each texture gets its full mip chain, built on the CPU by the exact area filter in the
-    // mode that suits its contents; level 0 goes up exactly as given. TRANSFER_SRC as well as
+    // Each texture gets its mip chain, built on the CPU by the exact area filter in the mode
+    // that suits its contents; level 0 goes up exactly as given. TRANSFER_SRC as well as
     // SAMPLED, so the tests can read each level back and compare it with the CPU's chain.
     let readable = vk::ImageUsageFlags::TRANSFER_SRC;
+
+    let (normal_map_rgba, mean_blue) = {
+        let grey = texture::load_luma8(&assets.join("earth-topology.png"))?;
+        let heights = HeightMap::from_gray8(&grey, normal_map::EARTH_TOPOLOGY_METRES_PER_LEVEL)?;
+        drop(grey);
+        let relief = Relief { exaggeration: opts.exaggeration, ..Relief::default() };
+        let map = NormalMap::from_height_map_with(&heights, &relief, opts.stencil)?;
+        (map.to_rgba8(), map.mean_blue())
+    };
     // Normal maps are data: UNORM. An sRGB format would "linearise" the numbers on read. Its
     // mips average the vectors and renormalise them (a plain average would shorten them), and
     // keep the average's length in alpha for Toksvig's scheme.
@@ -325,17 +404,38 @@ pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthText
         FilterMode::NormalMap,
         readable,
     )?;
-    let colour = texture::load_rgba8(&assets.join("earth-blue-marble.jpg"))?;
+
     // Colour photographs are sRGB-encoded: the sampler converts to linear light for lighting,
     // and the mips are averaged in linear light too (sRGB codes averaged directly darken
-    // every coastline).
-    let (colour, ms_c) =
-        upload_with_mips(device, "earth colour", &colour, vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb, readable)?;
-    let water = texture::load_rgba8(&assets.join("earth-water.png"))?;
+    // every coastline). The JPEG decodes to RGB (3 bytes a texel); each row gains its alpha
+    // on the way to the GPU.
+    let colour = texture::load_rgb8(&assets.join("earth-blue-marble.jpg"))?;
+    let colour_top_level = opts.top_level(colour.width(), colour.height());
+    let (colour_image, ms_c) = texture::upload_streamed(
+        device,
+        "earth colour",
+        colour.dimensions(),
+        |y, out| rgb_row_to_rgba(&colour, y, out),
+        (vk::Format::R8G8B8A8_SRGB, FilterMode::Srgb, colour_top_level),
+        readable,
+    )?;
+    drop(colour);
+
     // A mask is linear data: its mips are plain averages, so a coastal texel of a small mip
-    // is partly water, and the highlight fades out instead of flickering.
-    let (water, ms_w) =
-        upload_with_mips(device, "earth water mask", &water, vk::Format::R8G8B8A8_UNORM, FilterMode::Unorm, readable)?;
+    // is partly water, and the highlight fades out instead of flickering. One channel is all
+    // it holds (the file is grey stored as RGB): R8_UNORM, a quarter of RGBA.
+    let water = texture::load_rgb8(&assets.join("earth-water.png"))?;
+    let water_top_level = opts.top_level(water.width(), water.height());
+    let (water_image, ms_w) = texture::upload_streamed(
+        device,
+        "earth water mask",
+        water.dimensions(),
+        |y, out| rgb_row_to_rgba(&water, y, out),
+        (vk::Format::R8_UNORM, FilterMode::Unorm, water_top_level),
+        readable,
+    )?;
+    drop(water);
+
     // u repeats (the date line: texel 0 and texel W−1 are neighbours; the mesh duplicates the
     // seam column, so u never jumps inside a triangle and the LOD stays continuous); v clamps
     // (nothing lies beyond the poles in the image).
@@ -366,16 +466,26 @@ pub fn load_textures(device: &Arc<Device>, opts: &EarthView) -> Result<EarthText
         None
     };
     Ok(EarthTextures {
-        normal_map,
         normal_map_rgba,
+        mean_blue,
         mip_ms: ms_n + ms_c + ms_w,
+        colour_top_level,
+        water_top_level,
         normal_map_image,
-        colour,
-        water,
+        colour: colour_image,
+        water: water_image,
         lean,
         trilinear,
         level0,
     })
+}
+
+/// Appends row `y` of an RGB image as RGBA (alpha 255).
+fn rgb_row_to_rgba(img: &image::RgbImage, y: u32, out: &mut Vec<u8>) {
+    let w = img.width() as usize;
+    for p in img.as_raw()[y as usize * 3 * w..][..3 * w].chunks_exact(3) {
+        out.extend_from_slice(&[p[0], p[1], p[2], 255]);
+    }
 }
 
 /// What an Earth render writes.
@@ -510,6 +620,13 @@ pub fn render_earth_sphere(
         Output::Earth => (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
         Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
     };
+    // `--no-mipmaps` samples level 0 only: the colour map and the mask must have theirs.
+    if output == Output::Earth && !opts.mipmaps && (textures.colour_top_level != 0 || textures.water_top_level != 0) {
+        return Err(Error::invalid(
+            "Earth without mipmaps",
+            "the textures were loaded without their level 0; load them with mipmaps = false or full_resolution = true",
+        ));
+    }
     // LEAN's moments follow the other textures (earth.frag's bindings say where).
     if opts.normal_mips == NormalMips::Lean && output != Output::Normals {
         let lean = textures.lean.as_ref().ok_or_else(|| {
@@ -553,6 +670,12 @@ pub fn render_supersampled(
     output: Output,
     factor: u32,
 ) -> Result<image::RgbaImage> {
+    if textures.colour_top_level != 0 || textures.water_top_level != 0 {
+        return Err(Error::invalid(
+            "supersampled Earth",
+            "the textures were loaded without their level 0; load them with full_resolution = true",
+        ));
+    }
     let big = EarthView {
         width: opts.width * factor,
         height: opts.height * factor,
@@ -575,4 +698,33 @@ pub fn render_normals(
 ) -> Result<(Vec<f32>, Vec<f64>)> {
     let (target, times) = render_earth_sphere(device, opts, textures, frame, Output::Normals, repeats)?;
     Ok((target.read_f32()?, times))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The arithmetic of `top_level` (issue 12): at the default view one pixel spans about 1.1
+    /// colour texels where the disc is nearest, so level 0 stays; at 400 px about 2.2, and the
+    /// chain starts at level 1.
+    #[test]
+    fn the_view_decides_the_first_level() {
+        let at = |size: u32| EarthView { width: size, height: size, ..EarthView::DEFAULT };
+        // The centre, by hand: (d − 1)·2·tan(fov/2)/height radians of arc per pixel, times
+        // 4096/(2π cos 18°) colour texels per radian east-west.
+        let centre =
+            1.4 * 2.0 * 25f64.to_radians().tan() / 800.0 * 4096.0 / (std::f64::consts::TAU * 18f64.to_radians().cos());
+        let fewest = at(800).min_texels_per_pixel(4096, 2048);
+        eprintln!("800 px: {fewest:.3} colour texels per pixel at the least (centre by hand {centre:.3})");
+        assert!((centre - 1.119).abs() < 0.005 && fewest <= centre && fewest > 0.9 * centre, "{fewest} vs {centre}");
+        assert_eq!(at(800).top_level(4096, 2048), 0);
+        let fewest = at(400).min_texels_per_pixel(4096, 2048);
+        assert!(fewest > 2.1 && fewest < 2.3, "400 px: {fewest}");
+        assert_eq!(at(400).top_level(4096, 2048), 1);
+        // The water mask (1600×800) is magnified at both sizes: its level 0 stays.
+        assert_eq!(at(400).top_level(1600, 800), 0);
+        // Without mipmaps (level 0 is what is sampled) or on request, nothing is left out.
+        assert_eq!(EarthView { mipmaps: false, ..at(100) }.top_level(4096, 2048), 0);
+        assert_eq!(EarthView { full_resolution: true, ..at(100) }.top_level(4096, 2048), 0);
+    }
 }

@@ -160,7 +160,7 @@ pub fn box_downsample_srgb(img: &image::RgbaImage, factor: u32) -> Result<image:
     if factor == 0 || w % factor != 0 || h % factor != 0 {
         return Err(Error::invalid("supersampled image", format!("{w}x{h} is not a multiple of {factor}")));
     }
-    let table: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));
+    let table = srgb_table();
     let n = f64::from(factor * factor);
     Ok(image::RgbaImage::from_fn(w / factor, h / factor, |x, y| {
         let mut acc = [0.0f64; 4];
@@ -254,24 +254,40 @@ fn halve_2d(texels: &[[f32; 4]], extent: [u32; 3]) -> Option<Vec<[f32; 4]>> {
     let (w, h) = (w as usize, h as usize);
     let mut out = Vec::with_capacity(w / 2 * (h / 2));
     for y in 0..h / 2 {
-        let (row0, row1) = (&texels[2 * y * w..][..w], &texels[(2 * y + 1) * w..][..w]);
-        for x in 0..w / 2 {
-            let (a, b, c, e) = (row0[2 * x], row0[2 * x + 1], row1[2 * x], row1[2 * x + 1]);
-            out.push(std::array::from_fn(|k| {
-                let top = 0.0 + 0.5 * f64::from(a[k]) + 0.5 * f64::from(b[k]);
-                let bottom = 0.0 + 0.5 * f64::from(c[k]) + 0.5 * f64::from(e[k]);
-                (0.0 + 0.5 * top + 0.5 * bottom) as f32
-            }));
-        }
+        out.extend(halve_rows(&texels[2 * y * w..][..w], &texels[(2 * y + 1) * w..][..w]));
     }
     Some(out)
 }
 
+/// One row of the 2×2 box: destination texel x is the mean of texels 2x and 2x + 1 of the
+/// two source rows `row0` (above) and `row1`, in the separable path's order (see
+/// [`halve_2d`], which calls this for every row pair; [`crate::texture::mip_stream`] calls it
+/// as rows arrive). The rows have the same even length.
+pub(crate) fn halve_rows(row0: &[[f32; 4]], row1: &[[f32; 4]]) -> Vec<[f32; 4]> {
+    row0.chunks_exact(2)
+        .zip(row1.chunks_exact(2))
+        .map(|(ab, ce)| {
+            let (a, b, c, e) = (ab[0], ab[1], ce[0], ce[1]);
+            std::array::from_fn(|k| {
+                let top = 0.0 + 0.5 * f64::from(a[k]) + 0.5 * f64::from(b[k]);
+                let bottom = 0.0 + 0.5 * f64::from(c[k]) + 0.5 * f64::from(e[k]);
+                (0.0 + 0.5 * top + 0.5 * bottom) as f32
+            })
+        })
+        .collect()
+}
+
+/// sRGB decoding through a table of the 256 possible codes: the same values as calling
+/// `srgb_to_linear` per texel, without a `powf` for each of millions of channels (made once,
+/// as row-by-row decoding calls [`decode`] thousands of times).
+fn srgb_table() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|c| srgb_to_linear(c as u8)))
+}
+
 /// Decodes 8-bit RGBA texels to linear values according to `mode`.
-fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
-    // sRGB decoding through a table of the 256 possible codes: the same values as calling
-    // `srgb_to_linear` per texel, without a `powf` for each of millions of channels.
-    let srgb: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));
+pub(crate) fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
+    let srgb = srgb_table();
     bytes
         .chunks_exact(4)
         .map(|t| match mode {
@@ -330,24 +346,9 @@ impl MipChain {
 
     /// Level `level` encoded as 8-bit RGBA bytes, ready for [`crate::texture::upload`]: sRGB
     /// encoded for [`FilterMode::Srgb`], renormalised and mapped to `(n + 1) / 2` for
-    /// [`FilterMode::NormalMap`].
+    /// [`FilterMode::NormalMap`] (see [`encode_texel`]).
     pub fn level_bytes(&self, level: usize) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.levels[level].len() * 4);
-        for t in &self.levels[level].texels {
-            match self.mode {
-                FilterMode::Unorm => out.extend(t.map(unorm_to_u8)),
-                FilterMode::Srgb => {
-                    out.extend([linear_to_srgb(t[0]), linear_to_srgb(t[1]), linear_to_srgb(t[2]), unorm_to_u8(t[3])])
-                }
-                FilterMode::NormalMap => {
-                    let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
-                    let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
-                    // Alpha: the length of the mean normal, Toksvig's measure (1 = no spread).
-                    out.extend([c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(len)]);
-                }
-            }
-        }
-        out
+        self.levels[level].texels.iter().flat_map(|t| encode_texel(self.mode, t)).collect()
     }
 
     /// Every level encoded as bytes (see [`MipChain::level_bytes`]), level 0 first.
@@ -359,6 +360,22 @@ impl MipChain {
     /// (1 where the normals agreed, smaller where they spread: Toksvig's roughness measure).
     pub fn normal_lengths(&self, level: usize) -> Vec<f32> {
         self.levels[level].texels.iter().map(|t| (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()).collect()
+    }
+}
+
+/// One texel of a [`MipChain`] level as 8-bit RGBA: sRGB encoded for [`FilterMode::Srgb`],
+/// renormalised and mapped to `(n + 1) / 2` for [`FilterMode::NormalMap`] (with the length of
+/// the mean normal in alpha), the nearest code otherwise.
+pub fn encode_texel(mode: FilterMode, t: &[f32; 4]) -> [u8; 4] {
+    match mode {
+        FilterMode::Unorm => t.map(unorm_to_u8),
+        FilterMode::Srgb => [linear_to_srgb(t[0]), linear_to_srgb(t[1]), linear_to_srgb(t[2]), unorm_to_u8(t[3])],
+        FilterMode::NormalMap => {
+            let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
+            let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
+            // Alpha: the length of the mean normal, Toksvig's measure (1 = no spread).
+            [c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(len)]
+        }
     }
 }
 

@@ -1,10 +1,13 @@
 //! Textures: loading image files and uploading texel data into sampled images (here), mip
-//! chains and their exact CPU filter ([`mip_chain`]), and a CPU reference sampler that
+//! chains and their exact CPU filter ([`mip_chain`]), the same chain built and uploaded a few
+//! rows at a time ([`mip_stream`], [`staged_upload`]), and a CPU reference sampler that
 //! follows Vulkan's filtering equations ([`reference_sampler`]).
 
 pub mod blit_chain;
 pub mod mip_chain;
+pub mod mip_stream;
 pub mod reference_sampler;
+pub mod staged_upload;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -13,7 +16,9 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::texture::mip_chain::{FilterMode, MipChain};
+use crate::texture::mip_chain::{level_count, level_extent, FilterMode};
+use crate::texture::mip_stream::MipStream;
+use crate::texture::staged_upload::{StagedUpload, DEFAULT_STAGING_BYTES};
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::{texel_size, Image, ImageDesc};
@@ -46,7 +51,13 @@ pub fn load_rgba8(path: &Path) -> Result<image::RgbaImage> {
 
 /// Decodes an image file to 8-bit grey (for height maps), with an error that names the file.
 pub fn load_luma8(path: &Path) -> Result<image::GrayImage> {
-    Ok(decode(path)?.to_luma8())
+    Ok(decode(path)?.into_luma8())
+}
+
+/// Decodes an image file to 8-bit RGB, with an error that names the file: 3 bytes a texel
+/// instead of 4 (a JPEG decodes to RGB anyway, so no conversion is made for one).
+pub fn load_rgb8(path: &Path) -> Result<image::RgbImage> {
+    Ok(decode(path)?.into_rgb8())
 }
 
 /// Creates a sampled image and uploads `levels[i]` (tightly packed texels) into mip level `i`;
@@ -174,13 +185,14 @@ pub fn upload_rgba8(
 }
 
 /// Uploads an 8-bit RGBA picture as a 2D texture of `format` with its full mip chain, built
-/// on the CPU by the exact area filter ([`MipChain`]) in `mode`: [`FilterMode::Srgb`] averages
-/// sRGB colour in linear light, [`FilterMode::NormalMap`] averages the vectors and
-/// renormalises them, [`FilterMode::Unorm`] takes plain averages (masks, data). Level 0 is
-/// uploaded exactly as given, so the GPU's level 0 is the image any CPU reference samples.
-/// The image is `SAMPLED` plus `extra_usage` (e.g. `TRANSFER_SRC` to read levels back) and
-/// ends in `SHADER_READ_ONLY_OPTIMAL`. Returns it with the CPU milliseconds the chain took
-/// (building it, not uploading it).
+/// on the CPU by the exact area filter ([`mip_chain::MipChain`]) in `mode`:
+/// [`FilterMode::Srgb`] averages sRGB colour in linear light, [`FilterMode::NormalMap`]
+/// averages the vectors and renormalises them, [`FilterMode::Unorm`] takes plain averages
+/// (masks, data). Level 0 is uploaded exactly as given, so the GPU's level 0 is the image any
+/// CPU reference samples. The image is `SAMPLED` plus `extra_usage` (e.g. `TRANSFER_SRC` to
+/// read levels back) and ends in `SHADER_READ_ONLY_OPTIMAL`. Returns it with the CPU
+/// milliseconds the chain and its upload took. (It is [`upload_streamed`] reading the rows of
+/// `img`.)
 pub fn upload_with_mips(
     device: &Arc<Device>,
     name: &str,
@@ -189,17 +201,67 @@ pub fn upload_with_mips(
     mode: FilterMode,
     extra_usage: vk::ImageUsageFlags,
 ) -> Result<(Arc<Image>, f64)> {
+    let row = 4 * img.width() as usize;
+    let rows = |y: u32, out: &mut Vec<u8>| out.extend_from_slice(&img.as_raw()[y as usize * row..][..row]);
+    upload_streamed(device, name, img.dimensions(), rows, (format, mode, 0), extra_usage)
+}
+
+/// Uploads a 2D texture and its mip chain from the rows of its level 0, without any level
+/// existing in full outside the image: `row(y, out)` appends row y of level 0 as 8-bit RGBA
+/// (from a decoded file, converting as it goes), [`MipStream`] makes the levels below as rows
+/// arrive (bit for bit [`mip_chain::MipChain`]'s, in `mode`), and [`StagedUpload`] carries
+/// them to the GPU through a few megabytes of staging memory.
+///
+/// `format` is `R8G8B8A8_*` (all four channels) or `R8_UNORM` (the red channel: a mask).
+/// `top_level` drops the finest levels a view never reads: the image's level 0 is then the
+/// chain's level `top_level` (levels above it are still computed, on the way down, and
+/// thrown away). Returns the image (`SAMPLED` plus `extra_usage`, in
+/// `SHADER_READ_ONLY_OPTIMAL`) and the milliseconds taken (reading the rows included).
+pub fn upload_streamed(
+    device: &Arc<Device>,
+    name: &str,
+    (width, height): (u32, u32),
+    mut row: impl FnMut(u32, &mut Vec<u8>),
+    (format, mode, top_level): (vk::Format, FilterMode, u32),
+    extra_usage: vk::ImageUsageFlags,
+) -> Result<(Arc<Image>, f64)> {
     let start = Instant::now();
-    let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
-    let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();
-    let ms = start.elapsed().as_secs_f64() * 1e3;
-    let mut levels: Vec<&[u8]> = vec![img.as_raw()];
-    levels.extend(smaller.iter().map(Vec::as_slice));
-    let desc = ImageDesc {
-        mip_levels: levels.len() as u32,
-        ..ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED | extra_usage)
+    let channels = match texel_size(format) {
+        Some(4) => 4,
+        Some(1) => 1,
+        _ => {
+            return Err(Error::invalid(
+                format!("format of texture {name}"),
+                format!("{format:?}: a streamed chain is RGBA8 or R8"),
+            ))
+        }
     };
-    Ok((upload(device, desc, &levels)?, ms))
+    let mut stream = MipStream::new(width, height, mode, top_level)?;
+    let [w, h, _] = level_extent(width, height, 1, top_level);
+    let desc = ImageDesc {
+        mip_levels: level_count(width, height, 1) - top_level,
+        ..ImageDesc::new_2d(name, w, h, format, vk::ImageUsageFlags::SAMPLED | extra_usage)
+    };
+    let mut upload = StagedUpload::new(device, desc, DEFAULT_STAGING_BYTES)?;
+    let mut red = Vec::new();
+    let mut out = |level: u32, y: u32, rgba: &[u8]| {
+        if channels == 4 {
+            upload.write_rows(level - top_level, y, rgba)
+        } else {
+            red.clear();
+            red.extend(rgba.iter().step_by(4));
+            upload.write_rows(level - top_level, y, &red)
+        }
+    };
+    let mut buf = Vec::with_capacity(4 * width as usize);
+    for y in 0..height {
+        buf.clear();
+        row(y, &mut buf);
+        stream.push_row(&buf, &mut out)?;
+    }
+    stream.finish(&mut out)?;
+    let image = upload.finish()?;
+    Ok((image, start.elapsed().as_secs_f64() * 1e3))
 }
 
 /// Uploads a 2D chain made on the CPU, level 0 first (every level given). The image is
