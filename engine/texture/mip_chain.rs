@@ -88,9 +88,11 @@ pub enum FilterMode {
     Unorm,
     /// sRGB colour (`*_SRGB`): decode to linear light, average, encode again. Alpha is linear.
     Srgb,
-    /// A tangent-space normal map in `*_UNORM`: decode `n = 2c − 1`, average, renormalise,
-    /// encode `c = (n + 1) / 2`. The length before renormalising (< 1 where normals disagree)
-    /// is kept in the chain as a roughness measure (Toksvig).
+    /// A tangent-space normal map in `*_UNORM`: decode `n = 2c − 1` and renormalise each
+    /// texel (so 8-bit rounding alone never shortens an average), average, renormalise,
+    /// encode `c = (n + 1) / 2`. The length of the average before renormalising (< 1 where
+    /// the normals disagree) is Toksvig's roughness measure: the encoded levels carry it in
+    /// alpha (255 = all normals alike), whatever alpha the source had.
     NormalMap,
 }
 
@@ -99,7 +101,8 @@ pub enum FilterMode {
 pub struct MipLevel {
     /// Width, height and depth in texels.
     pub extent: [u32; 3],
-    /// Texel values in linear light (sRGB decoded; normal maps as unnormalised vectors, `w` alpha).
+    /// Texel values in linear light (sRGB decoded; normal maps as averaged unit vectors, not
+    /// renormalised, `w` 1).
     pub texels: Vec<[f32; 4]>,
 }
 
@@ -146,6 +149,33 @@ pub fn linear_to_srgb(linear: f32) -> u8 {
 /// A linear value 0..=1 to the nearest 8-bit UNORM code.
 pub fn unorm_to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Shrinks `img` by a whole `factor` in both directions, each output pixel the mean of its
+/// `factor`×`factor` block in linear light (sRGB decoded, averaged, encoded; alpha averaged
+/// as is): the area filter for supersampled references, which are rendered `factor` times
+/// larger and so hold `factor²` samples per pixel. The size must be a multiple of `factor`.
+pub fn box_downsample_srgb(img: &image::RgbaImage, factor: u32) -> Result<image::RgbaImage> {
+    let (w, h) = img.dimensions();
+    if factor == 0 || w % factor != 0 || h % factor != 0 {
+        return Err(Error::invalid("supersampled image", format!("{w}x{h} is not a multiple of {factor}")));
+    }
+    let table = srgb_table();
+    let n = f64::from(factor * factor);
+    Ok(image::RgbaImage::from_fn(w / factor, h / factor, |x, y| {
+        let mut acc = [0.0f64; 4];
+        for dy in 0..factor {
+            for dx in 0..factor {
+                let p = img.get_pixel(x * factor + dx, y * factor + dy);
+                for c in 0..3 {
+                    acc[c] += f64::from(table[usize::from(p[c])]);
+                }
+                acc[3] += f64::from(p[3]) / 255.0;
+            }
+        }
+        let [r, g, b, a] = acc.map(|v| (v / n) as f32);
+        image::Rgba([linear_to_srgb(r), linear_to_srgb(g), linear_to_srgb(b), unorm_to_u8(a)])
+    }))
 }
 
 /// Exact area weights for resampling one axis of `src` texels down to `dst` texels.
@@ -224,24 +254,40 @@ fn halve_2d(texels: &[[f32; 4]], extent: [u32; 3]) -> Option<Vec<[f32; 4]>> {
     let (w, h) = (w as usize, h as usize);
     let mut out = Vec::with_capacity(w / 2 * (h / 2));
     for y in 0..h / 2 {
-        let (row0, row1) = (&texels[2 * y * w..][..w], &texels[(2 * y + 1) * w..][..w]);
-        for x in 0..w / 2 {
-            let (a, b, c, e) = (row0[2 * x], row0[2 * x + 1], row1[2 * x], row1[2 * x + 1]);
-            out.push(std::array::from_fn(|k| {
-                let top = 0.0 + 0.5 * f64::from(a[k]) + 0.5 * f64::from(b[k]);
-                let bottom = 0.0 + 0.5 * f64::from(c[k]) + 0.5 * f64::from(e[k]);
-                (0.0 + 0.5 * top + 0.5 * bottom) as f32
-            }));
-        }
+        out.extend(halve_rows(&texels[2 * y * w..][..w], &texels[(2 * y + 1) * w..][..w]));
     }
     Some(out)
 }
 
+/// One row of the 2×2 box: destination texel x is the mean of texels 2x and 2x + 1 of the
+/// two source rows `row0` (above) and `row1`, in the separable path's order (see
+/// [`halve_2d`], which calls this for every row pair; [`crate::texture::mip_stream`] calls it
+/// as rows arrive). The rows have the same even length.
+pub(crate) fn halve_rows(row0: &[[f32; 4]], row1: &[[f32; 4]]) -> Vec<[f32; 4]> {
+    row0.chunks_exact(2)
+        .zip(row1.chunks_exact(2))
+        .map(|(ab, ce)| {
+            let (a, b, c, e) = (ab[0], ab[1], ce[0], ce[1]);
+            std::array::from_fn(|k| {
+                let top = 0.0 + 0.5 * f64::from(a[k]) + 0.5 * f64::from(b[k]);
+                let bottom = 0.0 + 0.5 * f64::from(c[k]) + 0.5 * f64::from(e[k]);
+                (0.0 + 0.5 * top + 0.5 * bottom) as f32
+            })
+        })
+        .collect()
+}
+
+/// sRGB decoding through a table of the 256 possible codes: the same values as calling
+/// `srgb_to_linear` per texel, without a `powf` for each of millions of channels (made once,
+/// as row-by-row decoding calls [`decode`] thousands of times).
+fn srgb_table() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|c| srgb_to_linear(c as u8)))
+}
+
 /// Decodes 8-bit RGBA texels to linear values according to `mode`.
 pub(crate) fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
-    // sRGB decoding through a table of the 256 possible codes: the same values as calling
-    // `srgb_to_linear` per texel, without a `powf` for each of millions of channels.
-    let srgb: [f32; 256] = std::array::from_fn(|c| srgb_to_linear(c as u8));
+    let srgb = srgb_table();
     bytes
         .chunks_exact(4)
         .map(|t| match mode {
@@ -251,7 +297,15 @@ pub(crate) fn decode(bytes: &[u8], mode: FilterMode) -> Vec<[f32; 4]> {
             }
             FilterMode::NormalMap => {
                 let n = |c: u8| f32::from(c) / 255.0 * 2.0 - 1.0;
-                [n(t[0]), n(t[1]), n(t[2]), f32::from(t[3]) / 255.0]
+                let (x, y, z) = (n(t[0]), n(t[1]), n(t[2]));
+                // A code triple is a unit vector only to 8-bit precision (|n| within about
+                // 0.007 of 1); renormalised, a patch of equal normals averages to length 1.
+                let len = (x * x + y * y + z * z).sqrt();
+                if len > 0.0 {
+                    [x / len, y / len, z / len, 1.0]
+                } else {
+                    [0.0, 0.0, 1.0, 1.0]
+                }
             }
         })
         .collect()
@@ -292,23 +346,9 @@ impl MipChain {
 
     /// Level `level` encoded as 8-bit RGBA bytes, ready for [`crate::texture::upload`]: sRGB
     /// encoded for [`FilterMode::Srgb`], renormalised and mapped to `(n + 1) / 2` for
-    /// [`FilterMode::NormalMap`].
+    /// [`FilterMode::NormalMap`] (see [`encode_texel`]).
     pub fn level_bytes(&self, level: usize) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.levels[level].len() * 4);
-        for t in &self.levels[level].texels {
-            match self.mode {
-                FilterMode::Unorm => out.extend(t.map(unorm_to_u8)),
-                FilterMode::Srgb => {
-                    out.extend([linear_to_srgb(t[0]), linear_to_srgb(t[1]), linear_to_srgb(t[2]), unorm_to_u8(t[3])])
-                }
-                FilterMode::NormalMap => {
-                    let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
-                    let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
-                    out.extend([c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(t[3])]);
-                }
-            }
-        }
-        out
+        self.levels[level].texels.iter().flat_map(|t| encode_texel(self.mode, t)).collect()
     }
 
     /// Every level encoded as bytes (see [`MipChain::level_bytes`]), level 0 first.
@@ -320,6 +360,22 @@ impl MipChain {
     /// (1 where the normals agreed, smaller where they spread: Toksvig's roughness measure).
     pub fn normal_lengths(&self, level: usize) -> Vec<f32> {
         self.levels[level].texels.iter().map(|t| (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()).collect()
+    }
+}
+
+/// One texel of a [`MipChain`] level as 8-bit RGBA: sRGB encoded for [`FilterMode::Srgb`],
+/// renormalised and mapped to `(n + 1) / 2` for [`FilterMode::NormalMap`] (with the length of
+/// the mean normal in alpha), the nearest code otherwise.
+pub fn encode_texel(mode: FilterMode, t: &[f32; 4]) -> [u8; 4] {
+    match mode {
+        FilterMode::Unorm => t.map(unorm_to_u8),
+        FilterMode::Srgb => [linear_to_srgb(t[0]), linear_to_srgb(t[1]), linear_to_srgb(t[2]), unorm_to_u8(t[3])],
+        FilterMode::NormalMap => {
+            let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt().max(1e-12);
+            let c = |v: f32| unorm_to_u8((v / len + 1.0) * 0.5);
+            // Alpha: the length of the mean normal, Toksvig's measure (1 = no spread).
+            [c(t[0]), c(t[1]), c(t[2]), unorm_to_u8(len)]
+        }
     }
 }
 
