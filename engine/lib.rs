@@ -10,6 +10,18 @@
 //! ([`texture::upload`]), render targets and readback ([`OffscreenTarget`]), GPU timing
 //! ([`GpuTimer`]). Every owner frees its Vulkan objects in `Drop` and holds an `Arc<Device>`,
 //! so the device is destroyed last.
+//!
+//! ## Features
+//! The Vulkan core (everything but the two below) has no optional dependency. Both are on by
+//! default, because parvo's own lessons, tests and reports need them; a crate of your own
+//! turns them off with `default-features = false` and names what it uses (`make new-crate`
+//! writes such a crate):
+//! - `cli`: [`lesson::CommonArgs`], the `--device` and `--out` options of every lesson (clap).
+//! - `report`: [`measure::metrics`] (FLIP, PSNR) and [`measure::plot`] (PNG plots); these
+//!   build NVIDIA's C++ FLIP and plotters.
+//!
+//! GLSL is compiled at build time by `parvo-shader-build` (`shader-build/`), which a crate of
+//! your own can call from its `build.rs` as well.
 
 #![warn(missing_docs)]
 

@@ -115,7 +115,7 @@ impl TextureSet {
             let rgb = [[220, 60, 40], [240, 200, 40], [40, 140, 220], [60, 180, 90]][stripe as usize];
             let (dx, dy) = (x as f32 - 31.5, y as f32 - 31.5);
             let ring = ((dx * dx + dy * dy).sqrt() / 6.0).floor() as u32;
-            let a = if ring % 2 == 0 { 255 } else { 96 };
+            let a = if ring.is_multiple_of(2) { 255 } else { 96 };
             image::Rgba([rgb[0], rgb[1], rgb[2], a])
         });
         let luminance = rgba

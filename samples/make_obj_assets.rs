@@ -516,7 +516,7 @@ fn globe_texture() -> image::RgbaImage {
             return rgb(0.9, 0.9, 0.9);
         }
         let band = ((lat + 90.0) / 30.0) as u32;
-        let k = if band % 2 == 0 { 0.0 } else { 0.08 };
+        let k = if band.is_multiple_of(2) { 0.0 } else { 0.08 };
         let shade = 1.0 - lat.abs() / 180.0;
         rgb((0.1 + k) * shade, (0.35 + k) * shade, (0.7 + k) * shade)
     })

@@ -134,7 +134,7 @@ fn bright_column_keeps_its_true_weight() {
 fn srgb_checker_averages_to_187_or_188() {
     let n = 8u32;
     let level0: Vec<u8> = (0..n * n)
-        .flat_map(|i| if (i % n + i / n) % 2 == 0 { [0u8, 0, 0, 255] } else { [255, 255, 255, 255] })
+        .flat_map(|i| if (i % n + i / n).is_multiple_of(2) { [0u8, 0, 0, 255] } else { [255, 255, 255, 255] })
         .collect();
     let right = MipChain::build(&level0, [n, n, 1], FilterMode::Srgb).unwrap().level_bytes(1);
     let wrong = MipChain::build(&level0, [n, n, 1], FilterMode::Unorm).unwrap().level_bytes(1);

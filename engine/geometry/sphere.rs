@@ -137,7 +137,7 @@ impl SphereMesh {
     /// Builds the sphere with `segments` (even, 4 or more) around the equator. A layout with a
     /// tangent gets MikkTSpace tangents.
     pub fn new(segments: u32, layout: VertexLayout) -> Result<Self> {
-        if segments < 4 || segments % 2 != 0 || segments > 8192 {
+        if segments < 4 || !segments.is_multiple_of(2) || segments > 8192 {
             return Err(Error::invalid("sphere segments", format!("{segments}: must be even, 4 to 8192")));
         }
         if layout.tangent && !layout.uv {

@@ -71,7 +71,7 @@ pub fn project_all(positions: &[Vec3], projection: Projection) -> Vec<Vec2> {
 /// [`crate::geometry::sphere`] builds its poles). Fails if the arrays' lengths disagree or an index is
 /// out of range.
 pub fn split_seam(positions: &mut Vec<Vec3>, uvs: &mut Vec<Vec2>, indices: &mut [u32]) -> Result<usize> {
-    if positions.len() != uvs.len() || indices.len() % 3 != 0 {
+    if positions.len() != uvs.len() || !indices.len().is_multiple_of(3) {
         return Err(Error::invalid(
             "mesh for split_seam",
             format!(

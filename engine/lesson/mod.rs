@@ -1,14 +1,21 @@
 //! What every lesson shares: command-line options, opening the device, writing PNGs safely
 //! and turning any error (or validation message) into a clear message and exit status 1.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+#[cfg(feature = "cli")]
+use std::path::PathBuf;
 use std::process::ExitCode;
+#[cfg(feature = "cli")]
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::device::Device;
+#[cfg(feature = "cli")]
+use crate::vulkan::device::DeviceConfig;
 
-/// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
+/// Options every lesson accepts (flatten them into the lesson's own `clap` struct). Needs the
+/// `cli` feature (on by default).
+#[cfg(feature = "cli")]
 #[derive(Clone, Debug, clap::Args)]
 pub struct CommonArgs {
     /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
@@ -21,6 +28,7 @@ pub struct CommonArgs {
     pub out: PathBuf,
 }
 
+#[cfg(feature = "cli")]
 impl CommonArgs {
     /// Opens the chosen device (validation on whenever the layer is installed).
     pub fn open_device(&self) -> Result<Arc<Device>> {

@@ -81,7 +81,7 @@ pub struct HeightMap {
 impl HeightMap {
     /// Checks the size and wraps `metres`.
     pub fn new(width: u32, height: u32, metres: Vec<f32>) -> Result<Self> {
-        if width < 4 || height < 2 || width % 2 != 0 {
+        if width < 4 || height < 2 || !width.is_multiple_of(2) {
             return Err(Error::invalid(
                 "height map size",
                 format!("{width}x{height}: need an even width of at least 4 and a height of at least 2"),
