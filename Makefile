@@ -1,7 +1,11 @@
 # parvo: two commands.
 #   make run    install what is missing, build, run every lesson, write PNGs under out/
 #   make test   install what is missing, lint, run the whole test suite under lavapipe
-# Also: make deps, make build, make lint, make report, make bench, make clean.
+# Also: make deps, make build, make lint, make report, make bench, make gpu-check,
+#       make new-crate DIR=../my_task6, make clean.
+#
+# Programs run through `cargo run`, so a target folder moved by CARGO_TARGET_DIR (or by
+# cargo's configuration) is honoured; nothing here assumes ./target.
 
 SHELL := /bin/bash
 CARGO ?= cargo
@@ -9,15 +13,19 @@ CARGO ?= cargo
 # Debian/Ubuntu packages and why each is needed.
 PKG_BUILD := build-essential libshaderc-dev glslang-dev spirv-tools
 PKG_RUN   := libvulkan1 mesa-vulkan-drivers
-PKG_TEST  := vulkan-validationlayers
+PKG_TEST  := vulkan-validationlayers jq
 PACKAGES  := $(PKG_BUILD) $(PKG_RUN) $(PKG_TEST)
 
 # Lessons, in the order of the course slides, then the two assignments.
-LESSONS := $(basename $(notdir $(wildcard samples/[0-9][0-9]_*.rs))) \
-           $(basename $(notdir $(wildcard samples/task*.rs)))
-REPORTS := $(basename $(notdir $(wildcard samples/report_*.rs)))
+LESSONS := $(basename $(notdir $(sort $(wildcard samples/[0-9][0-9]_*.rs)))) \
+           $(basename $(notdir $(sort $(wildcard samples/task*.rs))))
+REPORTS := $(basename $(notdir $(sort $(wildcard samples/report_*.rs))))
+RUN     := $(CARGO) run --release --quiet --example
 
-.PHONY: run test deps build lint report bench clean
+# Cargo's target folder, as cargo itself reports it (CARGO_TARGET_DIR included).
+TARGET_DIR = $(shell $(CARGO) metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')
+
+.PHONY: run test deps build lint report bench gpu-check new-crate clean
 
 deps:
 	@missing=""; \
@@ -25,11 +33,13 @@ deps:
 	if [ -z "$$missing" ]; then echo "deps: all system packages present"; exit 0; fi; \
 	if ! command -v apt-get >/dev/null; then \
 	  echo "deps: missing:$$missing. Not a Debian/Ubuntu system: install the equivalents by hand"; \
-	  echo "      (a C++ compiler, shaderc+glslang+SPIRV-Tools static libraries, the Vulkan loader, Mesa lavapipe, Vulkan validation layers)."; exit 1; fi; \
+	  echo "      (a C++ compiler, shaderc+glslang+SPIRV-Tools static libraries, the Vulkan loader, Mesa lavapipe,"; \
+	  echo "      Vulkan validation layers, jq)."; exit 1; fi; \
 	echo "deps: installing:$$missing"; \
 	echo "      build-essential, libshaderc-dev, glslang-dev, spirv-tools: compile GLSL at build time (static link, see .cargo/config.toml)"; \
 	echo "      libvulkan1: the Vulkan loader; mesa-vulkan-drivers: lavapipe, the CPU Vulkan driver"; \
 	echo "      vulkan-validationlayers: every lesson and test runs with validation on"; \
+	echo "      jq: make lint reads the rust-version fields of cargo metadata"; \
 	sudo=""; [ "$$(id -u)" = 0 ] || sudo=sudo; \
 	$$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq $$missing
 
@@ -37,27 +47,47 @@ build: deps
 	$(CARGO) build --release --examples
 
 run: build
-	@set -e; for l in $(LESSONS); do echo "== $$l"; ./target/release/examples/$$l; done
+	@set -e; for l in $(LESSONS); do echo "== $$l"; $(RUN) $$l; done
 	@echo; echo "Images written:"; ls -1 out/*.png
 
 lint:
-	$(CARGO) fmt --check
-	$(CARGO) clippy --all-targets --release -- -D warnings
+	$(CARGO) fmt --all --check
+	rustfmt --edition 2021 --check starter/build.rs starter/src/main.rs
+	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
+	# The library as a student's crate uses it: without clap, FLIP and plotters.
+	$(CARGO) clippy --lib --release --no-default-features -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --release --workspace
+	tools/check_rust_version.sh
+	tools/check_links.sh
 
 # The whole suite in release (lavapipe renders the same either way; release keeps CPU-side
 # reference code fast), then the OBJ tests again in debug, where integer overflow panics and
-# debug assertions are on: malformed input must give errors, never panics, in both.
+# debug assertions are on: malformed input must give errors, never panics, in both. Then the
+# fuzz target is built (not run: libFuzzer needs nightly to run), with the debug build's
+# dependencies, and gpu-check compares lavapipe with its own references (which must pass).
 test: deps lint
-	$(CARGO) test --release
+	$(CARGO) test --release --workspace
 	$(CARGO) test --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
+	CARGO_TARGET_DIR="$(TARGET_DIR)" $(CARGO) build --locked --manifest-path fuzz/Cargo.toml
+	$(RUN) gpu_check -- --device lavapipe --out "$(TARGET_DIR)/tmp/gpu-check-lavapipe"
 
 report: build
 	@mkdir -p out/report
-	@set -e; for r in $(REPORTS); do echo "== $$r"; ./target/release/examples/$$r; done
+	@set -e; for r in $(REPORTS); do echo "== $$r"; $(RUN) $$r; done
 
 # OBJ loading speed: MeshObjFile against bare tobj on a generated file of a million triangles.
 bench: build
-	./target/release/examples/bench_obj_load
+	$(RUN) bench_obj_load
+
+# Every lesson on the first GPU (not lavapipe), validation required, each picture compared
+# with its lavapipe reference by FLIP (samples/gpu_check.rs). Without a GPU it says so, exit 0.
+gpu-check: build
+	$(RUN) gpu_check
+
+# A crate of your own on parvo, outside this folder: make new-crate DIR=../my_task6
+new-crate:
+	@[ -n "$(DIR)" ] || { echo "usage: make new-crate DIR=../my_task6"; exit 2; }
+	tools/new_crate.sh "$(DIR)"
 
 clean:
-	rm -rf out target/screenshots
+	rm -rf out "$(TARGET_DIR)/tmp/screenshots" "$(TARGET_DIR)/tmp/robustness-failures"

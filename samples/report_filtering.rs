@@ -24,7 +24,7 @@
 //!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, one line per method).
 //!
 //! ## Try this
-//! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
+//! - `--width 1280 --height 720` for a 720p frame (slower).
 //! - `--frames 50` for steadier medians on a busy machine.
 
 use std::io::Write as _;

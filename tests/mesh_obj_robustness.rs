@@ -4,7 +4,8 @@
 //! (which needs a nightly compiler) and runs in every `cargo test`, debug and release.
 //!
 //! Each input must either load or return an error; a panic is caught, its input written to
-//! `target/robustness-failures/`, and the test fails listing them. Bounded in count and
+//! `target/tmp/robustness-failures/` (cargo's `CARGO_TARGET_TMPDIR`, inside `CARGO_TARGET_DIR`
+//! when that is set), and the test fails listing them. Bounded in count and
 //! time (100 000 inputs or 8 s), so it never slows the suite by more than a few seconds.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -202,7 +203,7 @@ fn mutated_corpus_never_panics() {
         failures.len()
     );
     if !failures.is_empty() {
-        let dir = root.join("target/robustness-failures");
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("robustness-failures");
         std::fs::create_dir_all(&dir).unwrap();
         for (i, f) in failures.iter().enumerate() {
             std::fs::write(dir.join(format!("panic-{i}.obj")), f).unwrap();

@@ -22,8 +22,9 @@ fn assets() -> Vec<MeshObjFile> {
 /// The lesson's picture at its default size.
 ///
 /// Threshold: lit, textured, trilinear-filtered meshes on lavapipe, byte-identical run to
-/// run on one machine; other CPUs may differ by a few levels in a few pixels (REFERENCES.md),
-/// which a mean FLIP of 0.02 allows. A missing object, a flipped texture or broken normals
+/// run on one machine; other CPUs may differ by a few levels in a few pixels (lavapipe
+/// JIT-compiles shaders for the host CPU's vector width, `256 bits` in its device name, and
+/// floating-point rounding can follow it), which a mean FLIP of 0.02 allows. A missing object, a flipped texture or broken normals
 /// change whole regions and give a mean above 0.05 (checked below with the objects swapped).
 #[test]
 fn screenshot() {

@@ -68,7 +68,62 @@ fn describe(props: &vk::PhysicalDeviceProperties) -> String {
     )
 }
 
+/// The queue family parvo would use on `pd`: one with graphics and compute, on a device that
+/// offers Vulkan 1.3 (dynamic rendering and synchronization2 are core there). `None`: parvo
+/// cannot use the device.
+fn usable_queue_family(
+    instance: &Instance,
+    pd: vk::PhysicalDevice,
+    props: &vk::PhysicalDeviceProperties,
+) -> Option<u32> {
+    if props.api_version < vk::API_VERSION_1_3 {
+        return None;
+    }
+    // SAFETY: `pd` came from this instance.
+    let families = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
+    let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+    families.iter().position(|f| f.queue_flags.contains(wanted)).map(|i| i as u32)
+}
+
+/// A device the Vulkan loader reports, named as parvo names it in its device list.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DeviceSummary {
+    /// Its index in the loader's list: what `--device INDEX` and `PARVO_DEVICE` accept.
+    pub index: usize,
+    /// The driver's name for it, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
+    pub name: String,
+    /// Discrete, integrated or virtual GPU, or a CPU implementation such as lavapipe.
+    pub device_type: vk::PhysicalDeviceType,
+    /// Whether parvo can use it (Vulkan 1.3 and a graphics+compute queue).
+    pub usable: bool,
+    /// The description parvo prints: name, type and Vulkan version.
+    pub description: String,
+}
+
 impl Device {
+    /// Lists every device the Vulkan loader reports, in loader order, without opening any (and
+    /// without validation): what `make gpu-check` uses to find a GPU beside lavapipe.
+    pub fn list() -> Result<Vec<DeviceSummary>> {
+        let instance = Instance::new(Validation::Off)?;
+        // SAFETY: plain query on a live instance.
+        let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        Ok(physicals
+            .iter()
+            .enumerate()
+            .map(|(index, &pd)| {
+                // SAFETY: `pd` came from this instance.
+                let props = unsafe { instance.raw.get_physical_device_properties(pd) };
+                DeviceSummary {
+                    index,
+                    name: props.device_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default(),
+                    device_type: props.device_type,
+                    usable: usable_queue_family(&instance, pd, &props).is_some(),
+                    description: describe(&props),
+                }
+            })
+            .collect())
+    }
+
     /// Creates the instance and the device, following `config`.
     pub fn new(config: &DeviceConfig) -> Result<Arc<Self>> {
         let instance = Arc::new(Instance::new(config.validation.unwrap_or(Validation::Auto))?);
@@ -80,11 +135,7 @@ impl Device {
             .filter_map(|(i, &pd)| {
                 // SAFETY: `pd` came from this instance.
                 let props = unsafe { instance.raw.get_physical_device_properties(pd) };
-                // SAFETY: as above.
-                let families = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
-                let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
-                let family = families.iter().position(|f| f.queue_flags.contains(wanted))?;
-                (props.api_version >= vk::API_VERSION_1_3).then_some((i, pd, props, family as u32))
+                usable_queue_family(&instance, pd, &props).map(|family| (i, pd, props, family))
             })
             .collect();
         let listing = physicals

@@ -4,7 +4,8 @@
 //! Screenshot references live in `tests/reference/NAME.png` and double as the README's
 //! pictures. They are lavapipe's images, so screenshot tests always render on lavapipe, even
 //! on a machine with a GPU. On failure the actual image and a FLIP difference image are
-//! written to `target/screenshots/`; re-bless on purpose with `PARVO_BLESS=1 make test` and
+//! written to `target/tmp/screenshots/` (cargo's `CARGO_TARGET_TMPDIR`, so inside
+//! `CARGO_TARGET_DIR` when that is set); re-bless on purpose with `PARVO_BLESS=1 make test` and
 //! say why in the commit message.
 
 #![allow(dead_code)] // each test binary uses a different part of the harness
@@ -72,7 +73,8 @@ pub fn flip_mean(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f32
 /// Compares `actual` with `tests/reference/{name}.png` using FLIP.
 pub fn check_screenshot(name: &str, actual: &image::RgbaImage, t: Thresholds) {
     let reference_path = root().join("tests/reference").join(format!("{name}.png"));
-    let out_dir = root().join("target/screenshots");
+    // Cargo's folder for integration-test files, inside the target folder wherever that is.
+    let out_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("screenshots");
     let bless = std::env::var_os("PARVO_BLESS").is_some_and(|v| v == "1");
     let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
     if bless || !reference_path.exists() {
