@@ -121,7 +121,8 @@ fn lessons(root: &Path) -> Result<Vec<String>> {
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter_map(|f| f.strip_suffix(".rs").map(str::to_string))
         .filter(|n| {
-            n.starts_with("task") || (n.len() > 3 && n[..2].bytes().all(|b| b.is_ascii_digit()) && &n[2..3] == "_")
+            let b = n.as_bytes();
+            n.starts_with("task") || (b.len() > 3 && b[0].is_ascii_digit() && b[1].is_ascii_digit() && b[2] == b'_')
         })
         .collect();
     names.sort();
