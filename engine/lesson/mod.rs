@@ -3,13 +3,19 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+#[cfg(feature = "cli")]
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::device::Device;
+#[cfg(feature = "cli")]
+use crate::vulkan::device::DeviceConfig;
+#[cfg(feature = "cli")]
 use crate::vulkan::instance::Validation;
 
-/// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
+/// Options every lesson accepts (flatten them into the lesson's own `clap` struct). Needs the
+/// `cli` feature (on by default).
+#[cfg(feature = "cli")]
 #[derive(Clone, Debug, clap::Args)]
 pub struct CommonArgs {
     /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
@@ -22,6 +28,7 @@ pub struct CommonArgs {
     pub out: PathBuf,
 }
 
+#[cfg(feature = "cli")]
 impl CommonArgs {
     /// Opens the chosen device (validation on whenever the layer is installed).
     pub fn open_device(&self) -> Result<Arc<Device>> {
@@ -31,6 +38,7 @@ impl CommonArgs {
 
 /// Options every report program (`samples/report_*.rs`, `make report`) accepts: the same
 /// device choice as a lesson, and a folder for its CSV, Markdown and plots.
+#[cfg(feature = "cli")]
 #[derive(Clone, Debug, clap::Args)]
 pub struct ReportArgs {
     /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
@@ -42,6 +50,7 @@ pub struct ReportArgs {
     pub out: PathBuf,
 }
 
+#[cfg(feature = "cli")]
 impl ReportArgs {
     /// Opens the chosen device with validation off unless `PARVO_VALIDATION` says otherwise:
     /// reports time the driver, and the layer's own work would be timed with it.

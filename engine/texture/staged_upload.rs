@@ -93,7 +93,7 @@ impl StagedUpload {
         let e = self.image.level_extent(level);
         let row = u64::from(e.width) * u64::from(self.texel);
         let rows = bytes.len() as u64 / row;
-        if bytes.len() as u64 % row != 0 || u64::from(first_row) + rows > u64::from(e.height) {
+        if !(bytes.len() as u64).is_multiple_of(row) || u64::from(first_row) + rows > u64::from(e.height) {
             return Err(self.bad(format!(
                 "{} bytes at row {first_row} of level {level} ({}x{})",
                 bytes.len(),
