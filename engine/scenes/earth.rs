@@ -1,4 +1,4 @@
-//! Task #6's scene [Задача #6]: the Earth drawn with a normal map, in the slide's three steps
+//! Task #6's scene (Задача #6): the Earth drawn with a normal map, in the slide's three steps
 //! (slides Part 2, "Normal mapping" [Модуляция нормалей]). `samples/task6_earth.rs` runs it
 //! and explains it; the normal-mapping report and the tests measure it.
 //!
@@ -11,7 +11,7 @@
 //!   (and on land too with [`EarthView::land_specular`], the report's glossy-land variant).
 //!
 //! The shaders are `shaders-glsl/earth.vert` and `earth.frag`, one variant per output, frame
-//! and normal-map mip scheme ([`NormalMips`], [`shaders_for`]); every texture has a full mip
+//! and normal-map mip scheme ([`NormalMips`], `shaders_for`); every texture has a full mip
 //! chain built on the CPU.
 
 use std::path::Path;

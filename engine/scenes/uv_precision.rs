@@ -1,4 +1,4 @@
-//! The precision of large texture coordinates (lesson 03, "Tiling" [Тайлинг]): a 16×16 noise
+//! The precision of large texture coordinates (lesson 03, "Tiling" (Тайлинг)): a 16×16 noise
 //! tile shown once across the target, bilinear with `REPEAT`, with an offset 2^k + 0.37 added
 //! to u and v, drawn two ways:
 //!

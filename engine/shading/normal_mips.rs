@@ -10,7 +10,7 @@
 //! | --- | --- | --- |
 //! | [`NormalMips::Renormalize`] | RGB: the averaged normal, renormalised | lit like one normal: distant relief shades as its mean slope, highlights as sharp as on a mirror |
 //! | [`NormalMips::Toksvig`] | the same RGB; alpha: the length of the average (Toksvig) | a wider, dimmer Blinn-Phong lobe, and the mean of the diffuse term over the spread |
-//! | [`NormalMips::Lean`] | two more textures: the mean slope B = E[b] and the second moments M = E[b·bᵀ] (LEAN) | a Gaussian lobe in slope space with the footprint's covariance Σ = M − B·Bᵀ: wider across ridges than along them |
+//! | [`NormalMips::Lean`] | two more textures: the mean slope B = E(b) and the second moments M = E(b·bᵀ) (LEAN) | a Gaussian lobe in slope space with the footprint's covariance Σ = M − B·Bᵀ: wider across ridges than along them |
 //!
 //! Renormalised and Toksvig read the same RGBA8 texture ([`FilterMode::NormalMap`] stores the
 //! length in alpha), so Toksvig costs no memory and a few instructions. LEAN's moments are

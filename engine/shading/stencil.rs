@@ -1,4 +1,4 @@
-//! Slope stencils: how [`NormalMap::from_height_map_with`] estimates the two slopes of an
+//! Slope stencils: how [`NormalMap::from_height_map_with`](crate::shading::normal_map::NormalMap::from_height_map_with) estimates the two slopes of an
 //! equirectangular height map, texel by texel ("карта нормалей", slide part 2).
 //!
 //! Every row of an equirectangular map has the same number of texels, but the circle of

@@ -64,11 +64,7 @@ fn run() -> Result<()> {
     let tex = texture::upload_rgba8(&device, "starter texture", &picture, format)?;
     // Nearest: each pixel shows one texel. Drawn 1:1, a linear filter would give the same.
     let sampler = Sampler::new(&device, "starter sampler", SamplerDesc::NEAREST)?;
-    let set = DescriptorSet::new(
-        &device,
-        "starter set",
-        &[Binding::fragment_texture(&tex, &sampler)],
-    )?;
+    let set = DescriptorSet::new(&device, "starter set", &[Binding::fragment_texture(&tex, &sampler)])?;
     let vertices = Buffer::with_data(&device, "quad vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &QUAD)?;
     let indices = Buffer::with_data(&device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &INDICES)?;
 
