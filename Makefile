@@ -60,7 +60,7 @@ lint:
 	tools/check_rust_version.sh
 	tools/check_links.sh
 
-# The whole suite in release (lavapipe renders the same either way; release keeps CPU-side
+# The lesson programs, then the whole suite in release (lavapipe renders the same either way; release keeps CPU-side
 # reference code fast), then the OBJ tests again in debug, where integer overflow panics and
 # debug assertions are on: malformed input must give errors, never panics, in both. (Those
 # three tests use neither clap nor FLIP nor plotters, so the debug build leaves them out: it
@@ -68,6 +68,9 @@ lint:
 # nightly) on the debug build's dependencies, and gpu-check compares lavapipe with its own
 # references, which must pass.
 test: deps lint
+	# The lesson programs themselves: tests that run them (best practices) need them built, and
+	# `cargo test` builds only the test harness of an example whose tests sit in its file.
+	$(CARGO) build --release --examples
 	$(CARGO) test --release --workspace
 	$(CARGO) test --no-default-features --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
 	CARGO_TARGET_DIR="$(TARGET_DIR)" $(CARGO) build --locked --manifest-path fuzz/Cargo.toml

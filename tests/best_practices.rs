@@ -97,11 +97,11 @@ fn every_lesson_passes_best_practices_with_the_nvidia_and_amd_checks() {
     for name in &names {
         let bin = dir.join(name);
         let built = std::fs::metadata(&bin).and_then(|m| m.modified()).unwrap_or_else(|_| {
-            panic!("lesson binary {} is missing.\n  fix: cargo build --release --examples (or run the whole `cargo test --release`, which builds them)", bin.display())
+            panic!("lesson binary {} is missing.\n  fix: cargo build --release --examples (`make test` does it first)", bin.display())
         });
         assert!(
             built >= sources,
-            "lesson binary {} is older than the sources.\n  fix: cargo build --release --examples (or run the whole `cargo test --release`)",
+            "lesson binary {} is older than the sources.\n  fix: cargo build --release --examples (`make test` does it first)",
             bin.display()
         );
     }
