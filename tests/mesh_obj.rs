@@ -419,7 +419,8 @@ fn bad_input_in_memory_fails_the_same_way() {
     let cases: &[(&[u8], usize, &str)] = &[
         (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", 4, "before the first"),
         (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 18446744073709551616\n", 4, "absurdly large"),
-        (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/1\n", 4, "out of range"),
+        // A `vt` index beyond the file's `vt` lines (a file with none at all loads instead).
+        (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3/2\n", 5, "out of range"),
         (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n", 4, "out of range"),
         (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf\n", 4, "at least three"),
         (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 2 3 4 5\nf 1 2 3\n", 4, "5 numbers"),

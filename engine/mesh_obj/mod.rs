@@ -7,39 +7,47 @@
 //! vertex buffer has one index per vertex, so every distinct *triple* becomes one GPU
 //! vertex: a cube has 8 positions but 24 vertices, because each corner touches three faces
 //! with three different normals. Using the position index for the UV and normal as well is
-//! a classic bug; here the triples are looked up in a hash map.
+//! a classic bug; here each corner's triple is compared with the vertices already made at
+//! its position.
 //!
-//! Loading happens in four steps, each in its own file:
-//! 1. `mesh_obj/parse.rs`: a line scanner checks every statement and every index (with
-//!    the file and line in every message, overflow-free relative indices, non-finite numbers);
-//! 2. [`triangulate`](mod@crate::mesh_obj::triangulate): faces with more than three corners are cut by ear clipping,
-//!    which is correct for concave polygons (a fan is not);
+//! Loading happens in these steps, each in its own file:
+//! 1. `mesh_obj/parse.rs` (with `text.rs` for lines and numbers, `raw.rs` for what it
+//!    keeps): a line scanner checks every statement and every index (with the file and
+//!    line in every message, overflow-free relative indices, non-finite numbers);
+//!    `parallel.rs` runs it on pieces of the file at once when [`ObjOptions::threads`] asks;
+//! 2. [`triangulate`](mod@crate::mesh_obj::triangulate): faces with more than three corners
+//!    are cut by ear clipping, which is correct for concave polygons (a fan is not);
 //! 3. `mesh_obj/normals.rs`: normals computed where missing, smooth or flat by smoothing
 //!    group or crease angle;
-//! 4. here: triples to GPU vertices, index ranges per object/group/material, statistics.
+//! 4. `mesh_obj/vertices.rs`: triples to GPU vertices, index ranges per
+//!    object/group/material, statistics.
 //!
-//! Materials (`mtllib`/`usemtl`) are read with tobj's `.mtl` parser after parvo has checked
-//! each line (see `mesh_obj/mtl.rs`). Bad input never panics: it is an [`Error::Obj`] naming
-//! the file and line, or, where skipping is safe, an [`ObjWarning`] returned to the caller.
+//! [`ObjStats::steps`] says how long each step took. Materials (`mtllib`/`usemtl`) are read
+//! with tobj's `.mtl` parser after parvo has checked each line (see `mesh_obj/mtl.rs`). Bad
+//! input never panics: it is an [`Error::Obj`] naming the file and line, or, where skipping
+//! is safe, an [`ObjWarning`] returned to the caller.
 
 pub mod gpu_mesh;
 mod mtl;
 mod normals;
+#[cfg(feature = "obj-parallel")]
+mod parallel;
 pub(crate) mod parse;
+mod raw;
+pub(crate) mod text;
 pub mod triangulate;
+mod vertices;
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::mesh_obj::triangulate::{triangulate, Method, MAX_CONCAVE_CORNERS};
 pub use mtl::{Material, TextureMap, TextureOptions};
-use parse::{RawObj, Warnings, MISSING};
+use raw::RawObj;
+use text::Warnings;
 
 /// Something in the file that parvo skipped or repaired; the mesh is still complete.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -70,12 +78,38 @@ pub struct ObjOptions {
     /// Where the file gives no smoothing groups, faces whose normals differ by more than
     /// this angle (degrees) keep a sharp edge when normals are computed.
     pub crease_angle_degrees: f32,
+    /// How many pieces of the file are scanned at the same time, on rayon's thread pool
+    /// (cargo feature `obj-parallel`, on by default). 1 (the default) scans on the calling
+    /// thread; 0 means one piece per core. The mesh, its warnings and any error are the
+    /// same for every value: pieces are cut at line ends and joined in file order. Only
+    /// the scan runs in parallel; triangulation, normals and indexing stay serial. Without
+    /// the feature every value scans serially.
+    pub threads: usize,
 }
 
 impl Default for ObjOptions {
     fn default() -> Self {
-        ObjOptions { material_dir: None, crease_angle_degrees: 60.0 }
+        ObjOptions { material_dir: None, crease_angle_degrees: 60.0, threads: 1 }
     }
+}
+
+/// Where the load time went, step by step (what `bench_obj_load` reports).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadSteps {
+    /// Reading the file from disk (zero when loading from memory).
+    pub read: Duration,
+    /// Scanning and checking every line and index (`parse.rs`, `parallel.rs`).
+    pub scan: Duration,
+    /// Reading the `mtllib` files.
+    pub materials: Duration,
+    /// Cutting faces into triangles, with each face's Newell vector if normals are needed.
+    pub triangulate: Duration,
+    /// Computing the normals the file does not give.
+    pub normals: Duration,
+    /// Making one GPU vertex per distinct (position, UV, normal) triple.
+    pub vertices: Duration,
+    /// Warnings for unknown materials, surface area, bounds.
+    pub parts: Duration,
 }
 
 /// A run of triangles with one object, group and material: one draw call.
@@ -123,6 +157,8 @@ pub struct ObjStats {
     pub concave_faces: usize,
     /// Time to read, check, triangulate and index the file (and its materials).
     pub load_time: Duration,
+    /// Steps.
+    pub steps: LoadSteps,
 }
 
 /// A loaded `.obj` mesh, ready for the GPU: one index per vertex.
@@ -190,7 +226,14 @@ impl MeshObjFile {
             path: path.into(),
             source,
         })?;
-        let mut mesh = Self::from_bytes(&bytes, &path.display().to_string(), options)?;
+        let read = started.elapsed();
+        let name = path.display().to_string();
+        let scanned = ScannedFile::scan(&bytes, &name, options, true)?;
+        // The text is not needed any more: freeing it now keeps the memory peak down to
+        // the file or the mesh being built, not both.
+        drop(bytes);
+        let mut mesh = scanned.build(&name, options)?;
+        mesh.stats.steps.read = read;
         mesh.stats.load_time = started.elapsed();
         Ok(mesh)
     }
@@ -209,12 +252,14 @@ impl MeshObjFile {
     /// Reads an OBJ held in memory. The bytes need not be UTF-8 (bad bytes are reported
     /// with their line); `name` names the data in messages.
     pub fn from_bytes(bytes: &[u8], name: &str, options: &ObjOptions) -> Result<Self> {
+        Self::from_bytes_with(bytes, name, options, true)
+    }
+
+    /// [`MeshObjFile::from_bytes`] with the scanner's fast path on or off (off: every line
+    /// through the general path), for the tests that compare the two.
+    pub(crate) fn from_bytes_with(bytes: &[u8], name: &str, options: &ObjOptions, fast: bool) -> Result<Self> {
         let started = Instant::now();
-        let mut warnings = Warnings::new();
-        let raw = parse::scan(bytes, name, &mut warnings)?;
-        let materials = load_materials(&raw, name, options, &mut warnings)?;
-        let mut mesh = build(raw, name, materials, options, &mut warnings)?;
-        mesh.warnings = warnings.finish(name);
+        let mut mesh = ScannedFile::scan(bytes, name, options, fast)?.build(name, options)?;
         mesh.stats.load_time = started.elapsed();
         Ok(mesh)
     }
@@ -329,206 +374,42 @@ fn load_materials(raw: &RawObj, name: &str, options: &ObjOptions, warnings: &mut
     Ok(materials)
 }
 
-/// A fast hasher for the integer keys of the vertex map (the standard SipHash protects
-/// against adversarial keys, which costs time; the worst case here is a slow load).
-#[derive(Default)]
-struct FxHasher(u64);
-
-impl Hasher for FxHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
-        }
-    }
-    fn write_u32(&mut self, i: u32) {
-        self.write_u64(u64::from(i));
-    }
-    fn write_u64(&mut self, i: u64) {
-        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
+/// A file scanned and checked, before triangulation and indexing.
+struct ScannedFile {
+    raw: RawObj,
+    warnings: Warnings,
+    scan_time: Duration,
 }
 
-type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
-
-/// Triangulates, computes normals, builds GPU vertices and parts.
-fn build(
-    raw: RawObj,
-    name: &str,
-    materials: Vec<Material>,
-    options: &ObjOptions,
-    warnings: &mut Warnings,
-) -> Result<MeshObjFile> {
-    // Step 1: triangulate every face (corner numbers into raw.corners) and keep its Newell
-    // vector for the normals.
-    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(raw.corners.len());
-    let mut newell = Vec::with_capacity(raw.faces.len());
-    let mut face_of_triangle_end = Vec::with_capacity(raw.faces.len());
-    let mut points: Vec<DVec3> = Vec::new();
-    let mut concave = 0;
-    let pos = |c: u32| DVec3::from(Vec3::from_array(raw.positions[raw.corners[c as usize].v as usize]));
-    for f in &raw.faces {
-        let base = f.first;
-        if f.count == 3 {
-            let (a, b, c) = (pos(base), pos(base + 1), pos(base + 2));
-            newell.push((b - a).cross(c - a));
-            triangles.push([base, base + 1, base + 2]);
-        } else {
-            points.clear();
-            points.extend((base..base + f.count).map(pos));
-            let t = triangulate(&points);
-            if f.count as usize > MAX_CONCAVE_CORNERS && !matches!(t.method, Method::ConvexFan | Method::Degenerate) {
-                return Err(Error::Obj {
-                    path: name.into(),
-                    line: Some(f.line as usize),
-                    message: format!(
-                        "a concave face of {} corners: parvo cuts concave faces of at most {MAX_CONCAVE_CORNERS}",
-                        f.count
-                    ),
-                });
-            }
-            match t.method {
-                Method::EarClipping => concave += 1,
-                Method::SelfIntersecting => {
-                    concave += 1;
-                    warnings.push(
-                        name,
-                        Some(f.line as usize),
-                        "the face crosses itself; it was cut as well as possible",
-                    );
-                }
-                _ => {}
-            }
-            newell.push(t.newell);
-            triangles.extend(t.triangles.iter().map(|tri| tri.map(|i| base + i)));
-        }
-        face_of_triangle_end.push(triangles.len());
+impl ScannedFile {
+    /// Step 1: scan and check the whole file, serially or in pieces.
+    fn scan(bytes: &[u8], name: &str, options: &ObjOptions, fast: bool) -> Result<Self> {
+        let started = Instant::now();
+        let threads = match options.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
+        #[cfg(feature = "obj-parallel")]
+        let (raw, warnings) =
+            if threads > 1 { parallel::scan(bytes, name, threads, fast)? } else { parse::scan(bytes, name, fast)? };
+        #[cfg(not(feature = "obj-parallel"))]
+        let (raw, warnings) = {
+            let _ = threads;
+            parse::scan(bytes, name, fast)?
+        };
+        Ok(ScannedFile { raw, warnings, scan_time: started.elapsed() })
     }
 
-    // Step 2: a normal for every corner.
-    let (normal_table, corner_normal) = normals::corner_normals(&raw, &newell, options.crease_angle_degrees);
-
-    // Step 3: UVs are kept only if some corner has one; corners without get (0, 0).
-    let with_uv = raw.corners.iter().filter(|c| c.vt != MISSING).count();
-    let has_uvs = with_uv > 0;
-    if has_uvs && with_uv < raw.corners.len() {
-        let line = raw
-            .faces
-            .iter()
-            .find(|f| raw.corners[f.first as usize..(f.first + f.count) as usize].iter().any(|c| c.vt == MISSING))
-            .map(|f| f.line as usize);
-        warnings.push(
-            name,
-            line,
-            format!(
-                "{} of {} corners have no texture coordinate; they get (0, 0)",
-                raw.corners.len() - with_uv,
-                raw.corners.len()
-            ),
-        );
+    /// The other steps: materials, triangles, normals, vertices, parts.
+    fn build(self, name: &str, options: &ObjOptions) -> Result<MeshObjFile> {
+        let ScannedFile { raw, mut warnings, scan_time } = self;
+        let mut steps = LoadSteps { scan: scan_time, ..Default::default() };
+        let started = Instant::now();
+        let materials = load_materials(&raw, name, options, &mut warnings)?;
+        steps.materials = started.elapsed();
+        let mut mesh = vertices::build(raw, name, materials, options, &mut warnings, &mut steps)?;
+        mesh.warnings = warnings.finish(name);
+        mesh.stats.steps = steps;
+        Ok(mesh)
     }
-
-    // Step 4: one GPU vertex per distinct (position, uv, normal) triple.
-    let mut map: FastMap<(u32, u32, u32), u32> = FastMap::default();
-    map.reserve(raw.positions.len() * 2);
-    let mut positions = Vec::with_capacity(raw.positions.len());
-    let mut normals = Vec::with_capacity(raw.positions.len());
-    let mut uvs = Vec::with_capacity(if has_uvs { raw.positions.len() } else { 0 });
-    let mut gpu_of_corner = vec![0u32; raw.corners.len()];
-    for (ci, c) in raw.corners.iter().enumerate() {
-        let key = (c.v, if has_uvs { c.vt } else { MISSING }, corner_normal[ci]);
-        let next = positions.len() as u32;
-        let id = *map.entry(key).or_insert(next);
-        if id == next {
-            positions.push(Vec3::from_array(raw.positions[c.v as usize]));
-            normals.push(normal_table[corner_normal[ci] as usize]);
-            if has_uvs {
-                uvs.push(if c.vt == MISSING { Vec2::ZERO } else { Vec2::from_array(raw.texcoords[c.vt as usize]) });
-            }
-        }
-        gpu_of_corner[ci] = id;
-    }
-
-    // Step 5: indices, parts, statistics.
-    let material_of_name: HashMap<&str, usize> =
-        materials.iter().enumerate().rev().map(|(i, m)| (m.name.as_str(), i)).collect();
-    let mut resolved = Vec::with_capacity(raw.material_names.len());
-    for (i, n) in raw.material_names.iter().enumerate() {
-        let m = material_of_name.get(n.as_str()).copied();
-        if m.is_none() {
-            let line = raw.faces.iter().find(|f| f.material == i as u32).map(|f| f.line as usize);
-            warnings.push(
-                name,
-                line,
-                format!("material `{n}` is used but not defined in any `mtllib`; it draws in a default colour"),
-            );
-        }
-        resolved.push(m);
-    }
-    let mut indices = Vec::with_capacity(triangles.len() * 3);
-    let mut parts: Vec<MeshPart> = Vec::new();
-    let mut surface_area = 0.0f64;
-    let mut start = 0;
-    let (mut objects, mut groups) = (vec![false; raw.objects.len()], vec![false; raw.groups.len()]);
-    for (fi, f) in raw.faces.iter().enumerate() {
-        let end = face_of_triangle_end[fi];
-        let material = if f.material == MISSING { None } else { resolved[f.material as usize] };
-        let same = parts.last().is_some_and(|p| {
-            p.object == raw.objects[f.object as usize]
-                && p.group == raw.groups[f.group as usize]
-                && p.material == material
-        });
-        if !same {
-            parts.push(MeshPart {
-                object: raw.objects[f.object as usize].clone(),
-                group: raw.groups[f.group as usize].clone(),
-                material,
-                first_index: indices.len() as u32,
-                index_count: 0,
-            });
-        }
-        objects[f.object as usize] = true;
-        groups[f.group as usize] = true;
-        for tri in &triangles[start..end] {
-            let [a, b, c] = tri.map(|ci| gpu_of_corner[ci as usize]);
-            indices.extend_from_slice(&[a, b, c]);
-            let (pa, pb, pc) =
-                (positions[a as usize].as_dvec3(), positions[b as usize].as_dvec3(), positions[c as usize].as_dvec3());
-            surface_area += 0.5 * (pb - pa).cross(pc - pa).length();
-        }
-        if let Some(p) = parts.last_mut() {
-            p.index_count += ((end - start) * 3) as u32;
-        }
-        start = end;
-    }
-    let (bounds_min, bounds_max) =
-        positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let stats = ObjStats {
-        positions: raw.positions.len(),
-        texcoords: raw.texcoords.len(),
-        normals: raw.normals.len(),
-        faces: raw.faces.len(),
-        vertices: positions.len(),
-        triangles: indices.len() / 3,
-        objects: objects.iter().filter(|&&o| o).count(),
-        groups: groups.iter().filter(|&&g| g).count(),
-        bounds_min,
-        bounds_max,
-        surface_area,
-        concave_faces: concave,
-        load_time: Duration::ZERO,
-    };
-    Ok(MeshObjFile {
-        name: name.to_string(),
-        positions,
-        normals,
-        uvs: has_uvs.then_some(uvs),
-        indices,
-        parts,
-        materials,
-        warnings: Vec::new(),
-        stats,
-    })
 }

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::mesh_obj::parse::{decode, for_each_line, number, Warnings};
+use crate::mesh_obj::text::{decode, for_each_line, number, Warnings};
 
 /// A surface material from an `.mtl` file: what the lesson's shader needs to light and
 /// texture the faces that `usemtl` it.
@@ -125,7 +125,7 @@ fn sanitize(bytes: &[u8], file: &str, warnings: &mut Warnings) -> Result<(String
     let mut out = String::with_capacity(bytes.len());
     let mut maps = Vec::new();
     let mut current = String::new();
-    for_each_line(bytes, |line, no| {
+    for_each_line(bytes, 1, |line, no| {
         let text = decode(line, no, file, warnings);
         let err = |message: String| Error::Obj { path: file.to_string(), line: Some(no), message };
         // Split exactly as tobj does (Unicode white space, which includes the vertical tab

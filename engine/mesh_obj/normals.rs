@@ -9,93 +9,203 @@
 //! * with no `s` statement in the file, the angle between their face normals is at most
 //!   the *crease angle* (60° by default): a sphere's neighbouring faces (a few degrees
 //!   apart) blend, a cube's (90°) and a roof ridge's stay sharp.
+//!
+//! This is the expensive step for scanned meshes (positions and triangles only), so it
+//! keeps little per face (the Newell vector and one over its length) and finds equal
+//! normals at a position by walking a short list per position instead of a hash map.
 
 use glam::{DVec3, Vec3};
 
-use crate::mesh_obj::parse::{Face, RawObj, MISSING, SMOOTH_DEFAULT};
+use crate::mesh_obj::raw::{RawObj, MISSING, SMOOTH_DEFAULT};
+
+/// Each face's Newell vector, and one over its length (0 where it has none), so its unit
+/// normal is `newell * rcp` without a square root per use.
+pub(crate) struct FaceNormals {
+    pub newell: Vec<DVec3>,
+    rcp: Vec<f64>,
+}
+
+impl FaceNormals {
+    pub fn with_capacity(n: usize) -> Self {
+        FaceNormals { newell: Vec::with_capacity(n), rcp: Vec::with_capacity(n) }
+    }
+
+    #[inline]
+    pub fn push(&mut self, n: DVec3) {
+        // As glam's `normalize_or_zero`: the same bits for the unit vector below.
+        let rcp = n.length_recip();
+        self.newell.push(n);
+        self.rcp.push(if rcp.is_finite() && rcp > 0.0 { rcp } else { 0.0 });
+    }
+
+    /// The face's unit normal, or zero for a face without area.
+    #[inline]
+    fn unit(&self, f: usize) -> DVec3 {
+        let r = self.rcp[f];
+        if r == 0.0 {
+            DVec3::ZERO
+        } else {
+            self.newell[f] * r
+        }
+    }
+}
+
+/// Whether a corner needs a computed normal: none in the file, or a zero-length one.
+#[inline]
+fn needs(raw: &RawObj, vn: u32) -> bool {
+    vn == MISSING || raw.normals.get(vn as usize).is_none_or(|n| *n == [0.0; 3])
+}
+
+/// Whether some corner needs a computed normal (then [`corner_normals`] needs the faces'
+/// Newell vectors).
+pub(crate) fn any_needed(raw: &RawObj) -> bool {
+    let vn = raw.corners.vn_list();
+    vn.is_empty() || vn.iter().any(|&i| needs(raw, i))
+}
 
 /// For every corner, an index into the returned normal table: the file's normals first
-/// (unit length), then the computed ones.
-pub(crate) fn corner_normals(raw: &RawObj, newell: &[DVec3], crease_angle_degrees: f32) -> (Vec<Vec3>, Vec<u32>) {
+/// (unit length), then the computed ones (numbered position by position).
+///
+/// The work is done one position at a time: the faces around it are gathered once, with
+/// their normals, and every corner there that needs a normal sums over that short list.
+/// (The caller numbers positions in the order the faces first use them, so the faces
+/// around the next position are the ones just visited, still in the processor's cache.)
+pub(crate) fn corner_normals(raw: &RawObj, faces: &FaceNormals, crease_angle_degrees: f32) -> (Vec<Vec3>, Vec<u32>) {
     let mut table: Vec<Vec3> = raw.normals.iter().map(|n| Vec3::from_array(*n)).collect();
-    let needs = |vn: u32| vn == MISSING || table_is_zero(&raw.normals, vn);
-    let mut ids: Vec<u32> = raw.corners.iter().map(|c| c.vn).collect();
-    if !raw.corners.iter().any(|c| needs(c.vn)) {
+    let corners = &raw.corners;
+    let mut ids: Vec<u32> =
+        if corners.vn_list().is_empty() { vec![MISSING; corners.len()] } else { corners.vn_list().to_vec() };
+    if !any_needed(raw) {
         return (table, ids);
     }
 
-    // Faces around each position, as one flat list (compressed rows): the faces at
-    // position p are around[start[p]..start[p + 1]].
+    // The corners at each position, as one flat list (compressed rows): the corners at
+    // position p are at[start[p]..start[p + 1]], in file order. First count into
+    // start[p], sum up to the end of each row, then fill the rows from the back.
     let np = raw.positions.len();
     let mut start = vec![0u32; np + 1];
-    for c in &raw.corners {
-        start[c.v as usize + 1] += 1;
+    for &v in &corners.v {
+        start[v as usize] += 1;
     }
-    for p in 0..np {
-        start[p + 1] += start[p];
+    let mut sum = 0;
+    for s in start.iter_mut() {
+        sum += *s;
+        *s = sum;
     }
-    let mut fill = start.clone();
-    let mut around = vec![0u32; raw.corners.len()];
-    for (fi, f) in raw.faces.iter().enumerate() {
-        for c in corners(raw, f) {
-            around[fill[c.v as usize] as usize] = fi as u32;
-            fill[c.v as usize] += 1;
+    let mut at = vec![0u32; corners.len()];
+    for (c, &v) in corners.v.iter().enumerate().rev() {
+        start[v as usize] -= 1;
+        at[start[v as usize] as usize] = c as u32;
+    }
+    // The face of a corner: corner / 3 in a file of triangles, else a list.
+    let mut face_list = Vec::new();
+    if !raw.faces.all_triangles() {
+        face_list = vec![0u32; corners.len()];
+        for f in 0..raw.faces.len() {
+            for c in raw.faces.range(f) {
+                face_list[c] = f as u32;
+            }
         }
     }
+    let face_of = |c: u32| if face_list.is_empty() { c as usize / 3 } else { face_list[c as usize] as usize };
 
-    let unit: Vec<DVec3> = newell.iter().map(|n| n.normalize_or_zero()).collect();
+    // The smoothing group of every face, unless the whole file has one.
+    let single = raw.faces.runs.iter().all(|r| r.1.smoothing == raw.faces.runs[0].1.smoothing);
+    let mut per_face = Vec::new();
+    if !single {
+        per_face.reserve(raw.faces.len());
+        raw.faces.for_each_state(|_, s| per_face.push(s.smoothing));
+    }
+    let constant = raw.faces.runs.first().map_or(SMOOTH_DEFAULT, |r| r.1.smoothing);
+    let smoothing = |f: usize| if single { constant } else { per_face[f] };
+
     let cos_crease = f64::from(crease_angle_degrees.clamp(0.0, 180.0)).to_radians().cos();
-    // Computed normals are shared between corners at the same position with the same
-    // result, so the GPU vertex count does not grow needlessly.
-    let mut dedup: std::collections::HashMap<(u32, [u32; 3]), u32> = std::collections::HashMap::new();
-    for (fi, f) in raw.faces.iter().enumerate() {
-        for ci in f.first..f.first + f.count {
-            let c = raw.corners[ci as usize];
-            if !needs(c.vn) {
+    // The faces around the current position: (face, Newell vector, unit normal, group).
+    let mut around: Vec<(usize, DVec3, DVec3, u32)> = Vec::new();
+    // Normals computed at the current position (bits, table index): corners with the same
+    // result share one, so the GPU vertex count does not grow needlessly.
+    let mut made: Vec<([u32; 3], u32)> = Vec::new();
+    // Face sums already computed at the current position: (faces taking part, unit sum).
+    let mut shared: Vec<(u64, DVec3)> = Vec::new();
+    for p in 0..np {
+        let here = &at[start[p] as usize..start[p + 1] as usize];
+        if !here.iter().any(|&c| needs(raw, ids[c as usize])) {
+            continue;
+        }
+        around.clear();
+        for &c in here {
+            let f = face_of(c);
+            // A face that uses one position twice is listed twice, in a row; count it once.
+            if around.last().is_none_or(|a| a.0 != f) {
+                around.push((f, faces.newell[f], faces.unit(f), smoothing(f)));
+            }
+        }
+        made.clear();
+        shared.clear();
+        for &c in here {
+            if !needs(raw, ids[c as usize]) {
                 continue;
             }
-            let own = unit[fi];
-            let n = if f.smoothing == 0 {
+            let f = face_of(c);
+            let (own, group) = (faces.unit(f), smoothing(f));
+            let within = |unit: DVec3, other: u32| {
+                // The same group, and within the crease angle where no `s` was given.
+                other == group && (group != SMOOTH_DEFAULT || own == DVec3::ZERO || own.dot(unit) >= cos_crease - 1e-9)
+            };
+            let n = if group == 0 {
                 own
-            } else {
-                let faces = &around[start[c.v as usize] as usize..start[c.v as usize + 1] as usize];
+            } else if around.len() >= 64 {
                 let mut sum = DVec3::ZERO;
-                let mut last = u32::MAX;
-                for &g in faces {
-                    // A face that uses one position twice is listed twice; count it once.
-                    if g == last {
-                        continue;
-                    }
-                    last = g;
-                    let other = &raw.faces[g as usize];
-                    let same_group = other.smoothing == f.smoothing;
-                    let within_crease = f.smoothing != SMOOTH_DEFAULT
-                        || own == DVec3::ZERO
-                        || own.dot(unit[g as usize]) >= cos_crease - 1e-9;
-                    if same_group && within_crease {
-                        sum += newell[g as usize];
+                for &(_, newell, unit, other) in &around {
+                    if within(unit, other) {
+                        sum += newell;
                     }
                 }
                 sum.normalize_or(own)
+            } else {
+                // On a smooth surface every corner here sums the same faces in the same order,
+                // so that sum and its normalisation (a square root and a division) are done
+                // once per position: `shared` keeps them by the set of faces taking part. A
+                // sum of no length falls back to the corner's own face, so it is not shared.
+                let mut mask = 0u64;
+                for (k, &(_, _, unit, other)) in around.iter().enumerate() {
+                    if within(unit, other) {
+                        mask |= 1 << k;
+                    }
+                }
+                match shared.iter().find(|s| s.0 == mask) {
+                    Some(&(_, n)) => n,
+                    None => {
+                        let mut sum = DVec3::ZERO;
+                        for (k, a) in around.iter().enumerate() {
+                            if mask & (1 << k) != 0 {
+                                sum += a.1;
+                            }
+                        }
+                        let n = sum.normalize_or_zero();
+                        if n == DVec3::ZERO {
+                            own
+                        } else {
+                            shared.push((mask, n));
+                            n
+                        }
+                    }
+                }
             };
             // A face with no area and no neighbours has no direction at all; any unit
             // vector is as good as another and keeps the normal unit length.
             let n = if n == DVec3::ZERO { Vec3::Z } else { n.as_vec3().normalize_or(Vec3::Z) };
-            let key = (c.v, n.to_array().map(f32::to_bits));
-            let id = *dedup.entry(key).or_insert_with(|| {
-                table.push(n);
-                (table.len() - 1) as u32
-            });
-            ids[ci as usize] = id;
+            let bits = n.to_array().map(f32::to_bits);
+            let id = match made.iter().find(|m| m.0 == bits) {
+                Some(m) => m.1,
+                None => {
+                    table.push(n);
+                    made.push((bits, table.len() as u32 - 1));
+                    table.len() as u32 - 1
+                }
+            };
+            ids[c as usize] = id;
         }
     }
     (table, ids)
-}
-
-fn table_is_zero(normals: &[[f32; 3]], vn: u32) -> bool {
-    normals.get(vn as usize).is_none_or(|n| *n == [0.0; 3])
-}
-
-fn corners<'a>(raw: &'a RawObj, f: &Face) -> &'a [crate::mesh_obj::parse::Corner] {
-    &raw.corners[f.first as usize..(f.first + f.count) as usize]
 }

@@ -1,209 +1,75 @@
-//! parvo's OBJ line scanner: reads every statement of an `.obj` file, validates it and
-//! reports problems with the file name and the line number.
+//! parvo's OBJ scanner: reads every statement of an `.obj` file, validates it and reports
+//! problems with the file name and the line number.
 //!
 //! tobj reports no line numbers, fails a whole file on one non-UTF-8 byte in a comment,
 //! reads `v x y z w` differently from version to version and computes indices with
 //! arithmetic that overflows (and panics in debug builds) on absurd relative indices; so
 //! the geometry is scanned here, in bytes, and every index is checked with overflow-free
 //! arithmetic before anything uses it.
+//!
+//! Each line takes one of two paths. The **fast path** reads the statements that make up
+//! almost all of a mesh (`v`, `vt`, `vn`, `f` with plain numbers, comments) straight from
+//! the bytes; it never reports anything, it only gives up. The **general path** reads every
+//! statement, decodes the line as text and writes the messages. Whenever the fast path
+//! meets anything unusual (a byte that is not ASCII, a number it does not read, an index
+//! out of range, a colour after a position) it has changed nothing yet, and the general
+//! path reads the line again from the start: so both paths give the same result, and the
+//! general path alone decides what is an error. `tests/mesh_obj.rs` compares the two on
+//! every test file.
 
 use std::collections::HashMap;
 
 use crate::error::{Error, Result};
-use crate::mesh_obj::ObjWarning;
+use crate::mesh_obj::raw::{FaceState, RawObj, MISSING, SMOOTH_DEFAULT};
+use crate::mesh_obj::text::{self, decode, fast_number, is_space, number, Warnings, Words};
 
-/// An index the corner does not have (`v//vn` has no texture coordinate).
-pub(crate) const MISSING: u32 = u32::MAX;
-
-/// Smoothing group of faces before any `s` statement: smooth, but a crease angle keeps
-/// sharp edges flat. `s off` / `s 0` is group 0 (flat); `s N` is group N.
-pub(crate) const SMOOTH_DEFAULT: u32 = u32::MAX;
-
-/// The most warnings kept in full; the rest are counted in a last warning.
-const MAX_WARNINGS: usize = 100;
-
-/// One corner of a face: 0-based indices into the file's `v`, `vt` and `vn` lists.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Corner {
-    pub v: u32,
-    pub vt: u32,
-    pub vn: u32,
+/// Where a piece of the file starts: its first line and the `v`, `vt`, `vn` lines before
+/// it. The whole file starts at line 1 with nothing before it; parallel parsing cuts the
+/// file into pieces that start elsewhere (see `mesh_obj/parallel.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Start {
+    pub line: usize,
+    /// `v`, `vt` and `vn` statements before the piece, for relative indices.
+    pub before: [usize; 3],
+    /// Whether the piece is the top of the file. Faces in a later piece that come before
+    /// its first `s`, `o`, `g` or `usemtl` take those from the piece before (`inherit`).
+    pub top: bool,
 }
 
-/// One `f` statement: its corners are `corners[first..first + count]`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Face {
-    pub first: u32,
-    pub count: u32,
-    pub line: u32,
-    pub smoothing: u32,
-    pub object: u32,
-    pub group: u32,
-    /// Index into [`RawObj::material_names`], or [`MISSING`] before any `usemtl`.
-    pub material: u32,
+impl Start {
+    pub const FILE: Start = Start { line: 1, before: [0; 3], top: true };
 }
 
-/// Everything the scanner read, validated: every index is in range.
-#[derive(Debug, Default)]
-pub(crate) struct RawObj {
-    pub positions: Vec<[f32; 3]>,
-    pub texcoords: Vec<[f32; 2]>,
-    /// Unit length, or exactly zero where the file's normal had no length.
-    pub normals: Vec<[f32; 3]>,
-    pub corners: Vec<Corner>,
-    pub faces: Vec<Face>,
-    pub objects: Vec<String>,
-    pub groups: Vec<String>,
-    pub material_names: Vec<String>,
-    /// `mtllib` statements: the line and the rest of the line.
-    pub mtllibs: Vec<(usize, String)>,
+/// Bits of [`FaceState::inherit`]: which fields of a run's state come from the piece before.
+pub(crate) const INHERIT_SMOOTHING: u8 = 1;
+pub(crate) const INHERIT_OBJECT: u8 = 2;
+pub(crate) const INHERIT_GROUP: u8 = 4;
+pub(crate) const INHERIT_MATERIAL: u8 = 8;
+
+/// A relative `vt` or `vn` index into a list that is still empty (`f 1/-1 ...` before any
+/// `vt`): an error if the file has such lines after all, else one more dangling reference.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Deferred {
+    pub line: usize,
+    pub message: String,
 }
 
-/// Collects warnings for one file; repeated kinds (unsupported statements) are counted.
-pub(crate) struct Warnings {
-    pub list: Vec<ObjWarning>,
-    dropped: usize,
-    counted: Vec<(String, usize, usize, String)>,
-}
-
-impl Warnings {
-    pub fn new() -> Self {
-        Warnings { list: Vec::new(), dropped: 0, counted: Vec::new() }
-    }
-
-    /// Adds a warning for `file` at `line`.
-    pub fn push(&mut self, file: &str, line: Option<usize>, message: impl Into<String>) {
-        if self.list.len() < MAX_WARNINGS {
-            self.list.push(ObjWarning { file: file.to_string(), line, message: message.into() });
-        } else {
-            self.dropped += 1;
-        }
-    }
-
-    /// Counts a warning of kind `key`; one warning per kind is emitted by `finish`.
-    fn count(&mut self, key: &str, line: usize, message: impl FnOnce() -> String) {
-        if let Some(entry) = self.counted.iter_mut().find(|e| e.0 == key) {
-            entry.2 += 1;
-        } else if self.counted.len() < 32 {
-            self.counted.push((key.to_string(), line, 1, message()));
-        } else {
-            self.dropped += 1;
-        }
-    }
-
-    /// Emits the counted warnings and the number of dropped ones.
-    pub fn finish(mut self, file: &str) -> Vec<ObjWarning> {
-        for (_, line, n, message) in std::mem::take(&mut self.counted) {
-            let more = if n > 1 { format!(" ({n} such lines, the first here)") } else { String::new() };
-            self.push(file, Some(line), format!("{message}{more}"));
-        }
-        if self.dropped > 0 {
-            let n = self.dropped;
-            self.list.push(ObjWarning { file: file.to_string(), line: None, message: format!("{n} more warnings") });
-        }
-        self.list
-    }
-}
-
-/// Cuts `bytes` into lines: LF or CRLF endings, a trailing `\` joins the next line (the
-/// OBJ continuation), and the line number reported is the first line of the statement.
-pub(crate) fn for_each_line(bytes: &[u8], mut f: impl FnMut(&[u8], usize) -> Result<()>) -> Result<()> {
-    let mut pending: Vec<u8> = Vec::new();
-    let mut pending_line = 0;
-    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
-        let line_no = i + 1;
-        let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
-        if let Some(head) = raw.strip_suffix(b"\\") {
-            if pending.is_empty() {
-                pending_line = line_no;
-            }
-            pending.extend_from_slice(head);
-            pending.push(b' ');
-            continue;
-        }
-        if pending.is_empty() {
-            f(raw, line_no)?;
-        } else {
-            pending.extend_from_slice(raw);
-            f(&pending, pending_line)?;
-            pending.clear();
-        }
-    }
-    if !pending.is_empty() {
-        f(&pending, pending_line)?;
-    }
-    Ok(())
-}
-
-/// Splits off a comment: `#` at the start of the line or after white space. (`1.#IND`, the
-/// way old Windows programs print NaN, is then a bad number, not a number and a comment.)
-pub(crate) fn strip_comment(line: &[u8]) -> (&[u8], &[u8]) {
-    let mut at = None;
-    for (i, &b) in line.iter().enumerate() {
-        if b == b'#' && (i == 0 || line[i - 1].is_ascii_whitespace()) {
-            at = Some(i);
-            break;
-        }
-    }
-    match at {
-        Some(i) => (&line[..i], &line[i..]),
-        None => (line, &[]),
-    }
-}
-
-/// Decodes a statement as UTF-8. A non-UTF-8 byte in a comment is ignored with a warning
-/// (tobj rejects the whole file for it); in a statement it is replaced by U+FFFD with a
-/// warning, so a name still loads and a number fails with an error on this line.
-pub(crate) fn decode<'a>(
-    line: &'a [u8],
-    line_no: usize,
-    file: &str,
-    warnings: &mut Warnings,
-) -> std::borrow::Cow<'a, str> {
-    let (statement, comment) = strip_comment(line);
-    if !comment.is_ascii() && std::str::from_utf8(comment).is_err() {
-        warnings.push(file, Some(line_no), "a comment holds bytes that are not UTF-8; it is ignored");
-    }
-    match std::str::from_utf8(statement) {
-        Ok(s) => std::borrow::Cow::Borrowed(s),
-        Err(e) => {
-            warnings.push(
-                file,
-                Some(line_no),
-                format!(
-                    "byte {} is not UTF-8; it was replaced by U+FFFD (save the file as UTF-8)",
-                    e.valid_up_to() + 1
-                ),
-            );
-            String::from_utf8_lossy(statement)
-        }
-    }
-}
-
-/// A finite `f32`, or a message saying why `tok` is not one.
-pub(crate) fn number(tok: &str) -> std::result::Result<f32, String> {
-    match tok.parse::<f32>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("`{tok}` is not a finite number (NaN and infinity are not valid coordinates)")),
-        Err(_) if tok.contains("#IND") || tok.contains("#INF") || tok.contains("#QNAN") => {
-            Err(format!("`{tok}` is how some programs print NaN or infinity; it is not a valid coordinate"))
-        }
-        Err(_) => Err(format!("cannot read `{tok}` as a number")),
-    }
-}
-
-/// Reads between `min` and `max` numbers from `tokens` (all of them).
-fn numbers<'a>(
-    tokens: impl Iterator<Item = &'a str>,
-    min: usize,
-    max: usize,
-    form: &str,
-) -> std::result::Result<Vec<f32>, String> {
-    let values = tokens.map(number).collect::<std::result::Result<Vec<_>, _>>()?;
-    if values.len() < min || values.len() > max {
-        return Err(format!("expected `{form}`, found {} numbers", values.len()));
-    }
-    Ok(values)
+/// What the scanner read from one piece of a file (the whole file, or one chunk).
+#[derive(Debug)]
+pub(crate) struct Scanned {
+    pub raw: RawObj,
+    pub warnings: Warnings,
+    /// The first error, if the piece has one; `raw` then holds what came before it.
+    pub error: Option<Error>,
+    /// The state after the last line.
+    pub end_state: FaceState,
+    /// First relative `vt` / `vn` index into an empty list, and how many such corners.
+    pub deferred: [Option<Deferred>; 2],
+    pub deferred_corners: [usize; 2],
+    /// Name to index, for objects, groups and materials (names given by `o`, `g`, `usemtl`).
+    pub object_ids: HashMap<String, u32>,
+    pub group_ids: HashMap<String, u32>,
+    pub material_ids: HashMap<String, u32>,
 }
 
 /// Resolves one OBJ index (1-based, or negative: relative to the `count` elements read so
@@ -216,6 +82,10 @@ fn resolve(tok: &str, count: usize, kind: &str) -> std::result::Result<u32, Stri
             format!("cannot read `{tok}` as a {kind} index (an integer)")
         }
     })?;
+    resolve_value(raw, count, kind)
+}
+
+fn resolve_value(raw: i64, count: usize, kind: &str) -> std::result::Result<u32, String> {
     if raw == 0 {
         return Err(format!("{kind} index 0: OBJ indices start at 1 (or count back from -1)"));
     }
@@ -237,23 +107,17 @@ fn resolve(tok: &str, count: usize, kind: &str) -> std::result::Result<u32, Stri
     u32::try_from(count as u64 - back).map_err(|_| format!("{kind} index {raw} is absurdly large"))
 }
 
-/// Parses one corner `v`, `v/vt`, `v//vn` or `v/vt/vn`.
-fn corner(tok: &str, counts: [usize; 3]) -> std::result::Result<Corner, String> {
-    let mut parts = tok.split('/');
-    let v = parts.next().unwrap_or("");
-    let vt = parts.next().unwrap_or("");
-    let vn = parts.next().unwrap_or("");
-    if parts.next().is_some() {
-        return Err(format!("corner `{tok}` has more than three parts (forms: v, v/vt, v//vn, v/vt/vn)"));
+/// The fast path's index: the same result as [`resolve_value`] where that succeeds, and
+/// `None` for everything it would reject (then the general path writes the message).
+#[inline]
+fn fast_index(raw: i64, count: usize) -> Option<u32> {
+    if raw > 0 {
+        u32::try_from(raw - 1).ok().filter(|&i| i != MISSING)
+    } else if raw < 0 && raw.unsigned_abs() <= count as u64 {
+        u32::try_from(count as u64 - raw.unsigned_abs()).ok()
+    } else {
+        None
     }
-    if v.is_empty() {
-        return Err(format!("corner `{tok}` has no position index"));
-    }
-    Ok(Corner {
-        v: resolve(v, counts[0], "position")?,
-        vt: if vt.is_empty() { MISSING } else { resolve(vt, counts[1], "texture coordinate")? },
-        vn: if vn.is_empty() { MISSING } else { resolve(vn, counts[2], "normal")? },
-    })
 }
 
 /// Statements of the OBJ format that describe curves and surfaces, or rendering hints;
@@ -289,62 +153,210 @@ const UNSUPPORTED: &[&str] = &[
     "csh",
 ];
 
-/// The state of the scanner while it reads one file.
-struct Scanner<'w> {
-    file: String,
-    raw: RawObj,
-    warnings: &'w mut Warnings,
-    smoothing: u32,
-    object: u32,
-    group: u32,
-    material: u32,
-    object_ids: HashMap<String, u32>,
-    group_ids: HashMap<String, u32>,
-    material_ids: HashMap<String, u32>,
+/// The largest face parvo reads (corners); beyond it the file is surely broken.
+const MAX_FACE_CORNERS: usize = 1 << 20;
+
+/// The state of the scanner while it reads one piece of a file.
+struct Scanner<'f> {
+    file: &'f str,
+    out: Scanned,
+    before: [usize; 3],
+    state: FaceState,
+    /// Whether the fast path may be taken (the tests turn it off to compare the paths).
+    fast: bool,
 }
 
-/// Scans a whole OBJ file (as bytes) and validates every index.
-pub(crate) fn scan(bytes: &[u8], file: &str, warnings: &mut Warnings) -> Result<RawObj> {
-    let mut s = Scanner {
-        file: file.to_string(),
-        raw: RawObj { objects: vec![String::new()], groups: vec![String::from("default")], ..Default::default() },
-        warnings,
-        smoothing: SMOOTH_DEFAULT,
-        object: 0,
-        group: 0,
-        material: MISSING,
-        object_ids: HashMap::new(),
-        group_ids: HashMap::new(),
-        material_ids: HashMap::new(),
+/// Scans `bytes`, a whole file or one piece of it, starting at `start`. Errors are returned
+/// in [`Scanned::error`] together with everything read before them.
+pub(crate) fn scan_piece(bytes: &[u8], file: &str, start: Start, fast: bool) -> Scanned {
+    let state = if start.top {
+        FaceState::START
+    } else {
+        FaceState { inherit: INHERIT_SMOOTHING | INHERIT_OBJECT | INHERIT_GROUP | INHERIT_MATERIAL, ..FaceState::START }
     };
-    // A rough reservation: OBJ lines are 20 to 40 bytes.
-    s.raw.corners.reserve(bytes.len() / 16);
-    for_each_line(bytes, |line, no| s.statement(line, no))?;
-    s.check_indices()?;
-    if s.raw.faces.is_empty() {
-        return Err(Error::Obj {
-            path: s.file,
-            line: None,
-            message: "the file has no faces (`f` lines), so there is nothing to draw".into(),
-        });
+    let mut raw = if start.top { RawObj::new() } else { RawObj { ..Default::default() } };
+    // A rough reservation, so the lists grow without copying: OBJ lines are 20 to 40
+    // bytes, and a face line holds three or four corners.
+    raw.corners.reserve(bytes.len() / 10);
+    let mut s = Scanner {
+        file,
+        out: Scanned {
+            raw,
+            warnings: Warnings::new(),
+            error: None,
+            end_state: state,
+            deferred: [None, None],
+            deferred_corners: [0, 0],
+            object_ids: HashMap::new(),
+            group_ids: HashMap::new(),
+            material_ids: HashMap::new(),
+        },
+        before: start.before,
+        state,
+        fast,
+    };
+    if let Err(e) = text::for_each_line(bytes, start.line, |line, no| s.line(line, no)) {
+        s.out.error = Some(e);
     }
-    Ok(s.raw)
+    s.out.end_state = s.state;
+    s.out
 }
 
 impl Scanner<'_> {
     fn err(&self, line: usize, message: String) -> Error {
-        Error::Obj { path: self.file.clone(), line: Some(line), message }
+        Error::Obj { path: self.file.to_string(), line: Some(line), message }
     }
 
+    /// How many elements of each kind are defined above the current line.
+    #[inline]
+    fn counts(&self) -> [usize; 3] {
+        let r = &self.out.raw;
+        [self.before[0] + r.positions.len(), self.before[1] + r.texcoords.len(), self.before[2] + r.normals.len()]
+    }
+
+    #[inline]
+    fn line(&mut self, line: &[u8], no: usize) -> Result<()> {
+        if self.fast {
+            let start = line.iter().position(|&b| !is_space(b)).unwrap_or(line.len());
+            let done = match &line[start..] {
+                [] => true,
+                [b'#', ..] => line.is_ascii(),
+                [b'v', w, rest @ ..] if is_space(*w) => self.fast_position(rest),
+                [b'v', b't', w, rest @ ..] if is_space(*w) => self.fast_texcoord(rest),
+                [b'v', b'n', w, rest @ ..] if is_space(*w) => self.fast_normal(rest),
+                [b'f', w, rest @ ..] if is_space(*w) => self.fast_face(rest, no),
+                _ => false,
+            };
+            if done {
+                return Ok(());
+            }
+        }
+        self.statement(line, no)
+    }
+
+    /// Reads up to `N` numbers; `None` if there are more or one is not a plain number.
+    #[inline]
+    fn fast_numbers<const N: usize>(rest: &[u8]) -> Option<([f32; N], usize)> {
+        let mut words = Words::new(rest);
+        let mut values = [0.0f32; N];
+        let mut n = 0;
+        while let Some(word) = words.next_word().ok()? {
+            if n == N {
+                return None;
+            }
+            values[n] = fast_number(word)?;
+            n += 1;
+        }
+        Some((values, n))
+    }
+
+    fn fast_position(&mut self, rest: &[u8]) -> bool {
+        // `v x y z [w]`; a colour (six numbers) and every error go to the general path.
+        match Self::fast_numbers::<4>(rest) {
+            Some((p, 3 | 4)) if self.counts()[0] < MISSING as usize - 1 => {
+                self.out.raw.positions.push([p[0], p[1], p[2]]);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn fast_texcoord(&mut self, rest: &[u8]) -> bool {
+        match Self::fast_numbers::<3>(rest) {
+            Some((t, 1..=3)) if self.counts()[1] < MISSING as usize - 1 => {
+                self.out.raw.texcoords.push([t[0], t[1]]);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn fast_normal(&mut self, rest: &[u8]) -> bool {
+        match Self::fast_numbers::<3>(rest) {
+            Some((n, 3)) if self.counts()[2] < MISSING as usize - 1 => match unit_normal(n) {
+                Some(u) => {
+                    self.out.raw.normals.push(u);
+                    true
+                }
+                None => false, // zero length: the general path warns
+            },
+            _ => false,
+        }
+    }
+
+    fn fast_face(&mut self, rest: &[u8], no: usize) -> bool {
+        let counts = self.counts();
+        let first = self.out.raw.corners.len();
+        match self.fast_corners(rest, counts) {
+            Some(()) if (3..=MAX_FACE_CORNERS).contains(&(self.out.raw.corners.len() - first)) => {
+                let end = self.out.raw.corners.len();
+                self.push_face(first, end, no);
+                true
+            }
+            _ => {
+                self.out.raw.corners.truncate(first);
+                false
+            }
+        }
+    }
+
+    /// Reads the corners of a face in one pass over the bytes: `v`, `v/vt`, `v//vn`,
+    /// `v/vt/vn` words (an empty part is no index, as in the general path's split at `/`).
+    #[inline]
+    fn fast_corners(&mut self, s: &[u8], counts: [usize; 3]) -> Option<()> {
+        let mut i = 0;
+        loop {
+            while i < s.len() && is_space(s[i]) {
+                i += 1;
+            }
+            if i == s.len() {
+                return Some(());
+            }
+            if s[i] == b'#' {
+                return s[i..].is_ascii().then_some(());
+            }
+            let (v, j) = index_at(s, i)?;
+            i = j;
+            let (mut vt, mut vn) = (MISSING, MISSING);
+            if s.get(i) == Some(&b'/') {
+                i += 1;
+                if i < s.len() && s[i] != b'/' && !is_space(s[i]) {
+                    let (t, j) = index_at(s, i)?;
+                    vt = fast_index(t, counts[1])?;
+                    i = j;
+                }
+                if s.get(i) == Some(&b'/') {
+                    i += 1;
+                    if i < s.len() && !is_space(s[i]) {
+                        let (n, j) = index_at(s, i)?;
+                        vn = fast_index(n, counts[2])?;
+                        i = j;
+                    }
+                }
+            }
+            // The word must end here (a fourth part, `#` or a letter: the general path).
+            if i < s.len() && !is_space(s[i]) {
+                return None;
+            }
+            self.out.raw.corners.push(fast_index(v, counts[0])?, vt, vn);
+        }
+    }
+
+    fn push_face(&mut self, first: usize, end: usize, no: usize) {
+        self.out.raw.faces.push(first, end, no, self.state);
+    }
+
+    /// The general path: every statement, with a message for every problem.
     fn statement(&mut self, bytes: &[u8], no: usize) -> Result<()> {
-        let text = decode(bytes, no, &self.file, self.warnings);
+        let text = decode(bytes, no, self.file, &mut self.out.warnings);
         let mut tokens = text.split_ascii_whitespace();
         let Some(keyword) = tokens.next() else { return Ok(()) };
         let rest = text.trim_start_matches(|c: char| c.is_ascii_whitespace()).get(keyword.len()..).unwrap_or("").trim();
+        let counts = self.counts();
         let limit = |len: usize, what: &str| {
             if len >= MISSING as usize - 1 {
                 Err(Error::Obj {
-                    path: self.file.clone(),
+                    path: self.file.to_string(),
                     line: Some(no),
                     message: format!("more than {} {what}: too many for 32-bit indices", MISSING - 1),
                 })
@@ -354,7 +366,7 @@ impl Scanner<'_> {
         };
         match keyword {
             "v" => {
-                limit(self.raw.positions.len(), "positions")?;
+                limit(counts[0], "positions")?;
                 // x y z, then an optional w (a weight for rational curves; polygons ignore
                 // it) or, as an extension some programs write, a colour r g b.
                 let n = numbers(tokens, 3, 7, "v x y z [w]").map_err(|m| self.err(no, m))?;
@@ -362,158 +374,354 @@ impl Scanner<'_> {
                     return Err(self.err(no, "expected `v x y z [w]` (or `v x y z r g b`), found 5 numbers".into()));
                 }
                 if n.len() >= 6 {
-                    self.warnings.count("vcolor", no, || "vertex colours (`v x y z r g b`) are ignored".into());
+                    self.out.warnings.count("vcolor", no, || "vertex colours (`v x y z r g b`) are ignored".into());
                 }
-                self.raw.positions.push([n[0], n[1], n[2]]);
+                self.out.raw.positions.push([n[0], n[1], n[2]]);
             }
             "vt" => {
-                limit(self.raw.texcoords.len(), "texture coordinates")?;
+                limit(counts[1], "texture coordinates")?;
                 // u [v [w]]: v defaults to 0; w is for 3D textures and ignored.
                 let n = numbers(tokens, 1, 3, "vt u v [w]").map_err(|m| self.err(no, m))?;
-                self.raw.texcoords.push([n[0], n.get(1).copied().unwrap_or(0.0)]);
+                self.out.raw.texcoords.push([n[0], n.get(1).copied().unwrap_or(0.0)]);
             }
             "vn" => {
-                limit(self.raw.normals.len(), "normals")?;
+                limit(counts[2], "normals")?;
                 let n = numbers(tokens, 3, 3, "vn x y z").map_err(|m| self.err(no, m))?;
-                // OBJ normals need not be unit length (the slide says so): normalise in f64
-                // so tiny and huge vectors both come out right.
-                let (x, y, z) = (f64::from(n[0]), f64::from(n[1]), f64::from(n[2]));
-                let len = (x * x + y * y + z * z).sqrt();
-                if len > 1e-30 && len.is_finite() {
-                    self.raw.normals.push([(x / len) as f32, (y / len) as f32, (z / len) as f32]);
-                } else {
-                    self.warnings.push(
-                        &self.file,
-                        Some(no),
-                        "normal of zero length; corners using it get a computed normal",
-                    );
-                    self.raw.normals.push([0.0; 3]);
+                match unit_normal([n[0], n[1], n[2]]) {
+                    Some(u) => self.out.raw.normals.push(u),
+                    None => {
+                        self.out.warnings.push(
+                            self.file,
+                            Some(no),
+                            "normal of zero length; corners using it get a computed normal",
+                        );
+                        self.out.raw.normals.push([0.0; 3]);
+                    }
                 }
             }
             "f" | "fo" => self.face(tokens, no)?,
-            "l" => self.warnings.count("l", no, || "polylines (`l`) are not drawn; skipped".into()),
-            "p" => self.warnings.count("p", no, || "points (`p`) are not drawn; skipped".into()),
+            "l" => self.out.warnings.count("l", no, || "polylines (`l`) are not drawn; skipped".into()),
+            "p" => self.out.warnings.count("p", no, || "points (`p`) are not drawn; skipped".into()),
             "o" => {
                 let name = if rest.is_empty() { "unnamed".to_string() } else { rest.to_string() };
-                let next = self.raw.objects.len() as u32;
-                self.object = *self.object_ids.entry(name.clone()).or_insert(next);
-                if self.object == next {
-                    self.raw.objects.push(name);
+                let next = self.out.raw.objects.len() as u32;
+                self.state.object = *self.out.object_ids.entry(name.clone()).or_insert(next);
+                if self.state.object == next {
+                    self.out.raw.objects.push(name);
                 }
+                self.state.inherit &= !INHERIT_OBJECT;
             }
             "g" => {
                 let name = if rest.is_empty() { "default".to_string() } else { rest.to_string() };
-                let next = self.raw.groups.len() as u32;
-                self.group = *self.group_ids.entry(name.clone()).or_insert(next);
-                if self.group == next {
-                    self.raw.groups.push(name);
+                let next = self.out.raw.groups.len() as u32;
+                self.state.group = *self.out.group_ids.entry(name.clone()).or_insert(next);
+                if self.state.group == next {
+                    self.out.raw.groups.push(name);
                 }
+                self.state.inherit &= !INHERIT_GROUP;
             }
             "s" => {
-                self.smoothing = match rest {
-                    "off" | "0" => 0,
-                    "on" => 1,
+                let smoothing = match rest {
+                    "off" | "0" => Some(0),
+                    "on" => Some(1),
                     _ => match rest.parse::<u32>() {
-                        Ok(n) => n.min(SMOOTH_DEFAULT - 1),
+                        Ok(n) => Some(n.min(SMOOTH_DEFAULT - 1)),
                         Err(_) => {
-                            self.warnings.push(
-                                &self.file,
+                            self.out.warnings.push(
+                                self.file,
                                 Some(no),
                                 format!("smoothing group `{rest}` is not a number; ignored"),
                             );
-                            self.smoothing
+                            None
                         }
                     },
+                };
+                if let Some(s) = smoothing {
+                    self.state.smoothing = s;
+                    self.state.inherit &= !INHERIT_SMOOTHING;
                 }
             }
             "usemtl" => {
                 if rest.is_empty() {
-                    self.warnings.push(&self.file, Some(no), "`usemtl` without a material name; ignored");
+                    self.out.warnings.push(self.file, Some(no), "`usemtl` without a material name; ignored");
                 } else {
-                    let next = self.raw.material_names.len() as u32;
-                    self.material = *self.material_ids.entry(rest.to_string()).or_insert(next);
-                    if self.material == next {
-                        self.raw.material_names.push(rest.to_string());
+                    let next = self.out.raw.material_names.len() as u32;
+                    self.state.material = *self.out.material_ids.entry(rest.to_string()).or_insert(next);
+                    if self.state.material == next {
+                        self.out.raw.material_names.push(rest.to_string());
                     }
+                    self.state.inherit &= !INHERIT_MATERIAL;
                 }
             }
             "mtllib" => {
                 if rest.is_empty() {
-                    self.warnings.push(&self.file, Some(no), "`mtllib` without a file name; ignored");
+                    self.out.warnings.push(self.file, Some(no), "`mtllib` without a file name; ignored");
                 } else {
-                    self.raw.mtllibs.push((no, rest.to_string()));
+                    self.out.raw.mtllibs.push((no, rest.to_string()));
                 }
             }
             k if UNSUPPORTED.contains(&k) => self
+                .out
                 .warnings
                 .count(k, no, || format!("`{k}` (curves, surfaces, render hints) is not supported; skipped")),
             k => {
                 let shown: String = k.chars().take(24).collect();
-                self.warnings.count("unknown", no, || format!("unknown statement `{shown}`; skipped"))
+                self.out.warnings.count("unknown", no, || format!("unknown statement `{shown}`; skipped"))
             }
         }
         Ok(())
     }
 
     fn face<'a>(&mut self, tokens: impl Iterator<Item = &'a str>, no: usize) -> Result<()> {
-        let counts = [self.raw.positions.len(), self.raw.texcoords.len(), self.raw.normals.len()];
-        let first = self.raw.corners.len();
+        let counts = self.counts();
+        let first = self.out.raw.corners.len();
+        let mut deferred = [0usize; 2];
         for tok in tokens {
-            match corner(tok, counts) {
-                Ok(c) => self.raw.corners.push(c),
+            match self.corner(tok, counts, no, &mut deferred) {
+                Ok((v, vt, vn)) => self.out.raw.corners.push(v, vt, vn),
                 Err(m) => {
-                    self.raw.corners.truncate(first);
+                    self.out.raw.corners.truncate(first);
                     return Err(self.err(no, m));
                 }
             }
         }
-        let count = self.raw.corners.len() - first;
+        let count = self.out.raw.corners.len() - first;
         if count < 3 {
-            self.raw.corners.truncate(first);
+            self.out.raw.corners.truncate(first);
             return Err(self.err(no, format!("a face needs at least three corners, this one has {count}")));
         }
-        if count > crate::mesh_obj::triangulate::MAX_CONCAVE_CORNERS.max(1 << 20)
-            || self.raw.corners.len() >= MISSING as usize
-        {
+        if count > MAX_FACE_CORNERS {
             return Err(self.err(no, format!("a face of {count} corners is beyond what parvo reads")));
         }
-        self.raw.faces.push(Face {
-            first: first as u32,
-            count: count as u32,
-            line: u32::try_from(no).unwrap_or(u32::MAX),
-            smoothing: self.smoothing,
-            object: self.object,
-            group: self.group,
-            material: self.material,
-        });
+        self.out.deferred_corners[0] += deferred[0];
+        self.out.deferred_corners[1] += deferred[1];
+        self.push_face(first, first + count, no);
         Ok(())
     }
 
-    /// Positive indices may point forward, so they are checked once the file is read.
-    fn check_indices(&self) -> Result<()> {
-        let (np, nt, nn) = (self.raw.positions.len(), self.raw.texcoords.len(), self.raw.normals.len());
-        for f in &self.raw.faces {
-            let range = f.first as usize..(f.first + f.count) as usize;
-            for c in &self.raw.corners[range] {
-                let bad = if c.v as usize >= np {
-                    Some(("position", c.v, np, "v"))
-                } else if c.vt != MISSING && c.vt as usize >= nt {
-                    Some(("texture coordinate", c.vt, nt, "vt"))
-                } else if c.vn != MISSING && c.vn as usize >= nn {
-                    Some(("normal", c.vn, nn, "vn"))
-                } else {
-                    None
-                };
-                if let Some((kind, i, n, kw)) = bad {
-                    return Err(self.err(
-                        f.line as usize,
-                        format!("{kind} index {} is out of range: the file has {n} `{kw}` lines", u64::from(i) + 1),
-                    ));
-                }
-            }
+    /// Parses one corner `v`, `v/vt`, `v//vn` or `v/vt/vn`.
+    fn corner(
+        &mut self,
+        tok: &str,
+        counts: [usize; 3],
+        no: usize,
+        deferred: &mut [usize; 2],
+    ) -> std::result::Result<(u32, u32, u32), String> {
+        let mut parts = tok.split('/');
+        let v = parts.next().unwrap_or("");
+        let vt = parts.next().unwrap_or("");
+        let vn = parts.next().unwrap_or("");
+        if parts.next().is_some() {
+            return Err(format!("corner `{tok}` has more than three parts (forms: v, v/vt, v//vn, v/vt/vn)"));
         }
-        Ok(())
+        if v.is_empty() {
+            return Err(format!("corner `{tok}` has no position index"));
+        }
+        let v = resolve(v, counts[0], "position")?;
+        let mut optional = |tok: &str, k: usize, kind: &str| -> std::result::Result<u32, String> {
+            if tok.is_empty() {
+                return Ok(MISSING);
+            }
+            match resolve(tok, counts[k + 1], kind) {
+                // A relative index into a list that is still empty: the file may have no
+                // such lines at all (stripped normals), which is a warning, not an error.
+                Err(m) if counts[k + 1] == 0 && tok.parse::<i64>().is_ok_and(|i| i < 0) => {
+                    if self.out.deferred[k].is_none() {
+                        self.out.deferred[k] = Some(Deferred { line: no, message: m });
+                    }
+                    deferred[k] += 1;
+                    Ok(MISSING)
+                }
+                r => r,
+            }
+        };
+        let vt = optional(vt, 0, "texture coordinate")?;
+        let vn = optional(vn, 1, "normal")?;
+        Ok((v, vt, vn))
     }
+}
+
+/// An index at `s[i..]`: an optional `-` and 1 to 18 digits (so no overflow); the value and
+/// the position after it, or `None`.
+#[inline]
+fn index_at(s: &[u8], mut i: usize) -> Option<(i64, usize)> {
+    let negative = s.get(i) == Some(&b'-');
+    if negative {
+        i += 1;
+    }
+    let start = i;
+    let mut value = 0i64;
+    while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|&d| d <= 9) {
+        value = value * 10 + i64::from(d);
+        i += 1;
+        if i - start > 18 {
+            return None;
+        }
+    }
+    (i > start).then_some((if negative { -value } else { value }, i))
+}
+
+/// OBJ normals need not be unit length (the slide says so): normalise in f64 so tiny and
+/// huge vectors both come out right. `None` for a vector of no length.
+#[inline]
+fn unit_normal(n: [f32; 3]) -> Option<[f32; 3]> {
+    let (x, y, z) = (f64::from(n[0]), f64::from(n[1]), f64::from(n[2]));
+    let len = (x * x + y * y + z * z).sqrt();
+    (len > 1e-30 && len.is_finite()).then(|| [(x / len) as f32, (y / len) as f32, (z / len) as f32])
+}
+
+/// Reads between `min` and `max` numbers from `tokens` (all of them).
+fn numbers<'a>(
+    tokens: impl Iterator<Item = &'a str>,
+    min: usize,
+    max: usize,
+    form: &str,
+) -> std::result::Result<Vec<f32>, String> {
+    let values = tokens.map(number).collect::<std::result::Result<Vec<_>, _>>()?;
+    if values.len() < min || values.len() > max {
+        return Err(format!("expected `{form}`, found {} numbers", values.len()));
+    }
+    Ok(values)
+}
+
+/// The checks that need the whole file, in this order: a deferred relative index into
+/// `vt`/`vn` lines the file does have after all; corners that refer to `vt` or `vn` when
+/// the file has none of those lines (a warning: the references are dropped); every index
+/// in range (positive indices may point forward); at least one face.
+pub(crate) fn finish(
+    raw: &mut RawObj,
+    file: &str,
+    deferred: [Option<Deferred>; 2],
+    deferred_corners: [usize; 2],
+    warnings: &mut Warnings,
+) -> Result<()> {
+    let err = |line: usize, message: String| Error::Obj { path: file.to_string(), line: Some(line), message };
+    let lists = [raw.texcoords.len(), raw.normals.len()];
+    let first_deferred = deferred
+        .iter()
+        .enumerate()
+        .filter_map(|(k, d)| d.as_ref().filter(|_| lists[k] > 0).map(|d| (d.line, k, d)))
+        .min_by_key(|(line, k, _)| (*line, *k));
+    if let Some((_, _, d)) = first_deferred {
+        return Err(err(d.line, d.message.clone()));
+    }
+    for k in 0..2 {
+        dangling(raw, file, k, deferred_corners[k], deferred[k].as_ref().map(|d| d.line), warnings);
+    }
+    check_indices(raw, file)?;
+    if raw.faces.is_empty() {
+        return Err(Error::Obj {
+            path: file.to_string(),
+            line: None,
+            message: "the file has no faces (`f` lines), so there is nothing to draw".into(),
+        });
+    }
+    Ok(())
+}
+
+/// The rule for a file without any `vt` (k = 0) or `vn` (k = 1) lines whose faces still
+/// refer to them, as exporters write after stripping normals: the references are dropped
+/// with one warning (the first face and the number of corners), and the mesh loads without
+/// UVs or with computed normals.
+fn dangling(
+    raw: &mut RawObj,
+    file: &str,
+    k: usize,
+    deferred: usize,
+    deferred_line: Option<usize>,
+    warnings: &mut Warnings,
+) {
+    let (list, empty) = if k == 0 {
+        (raw.corners.vt_list(), raw.texcoords.is_empty())
+    } else {
+        (raw.corners.vn_list(), raw.normals.is_empty())
+    };
+    if !empty {
+        return;
+    }
+    let corners = list.iter().filter(|&&i| i != MISSING).count() + deferred;
+    if corners == 0 {
+        return;
+    }
+    // The first face with such a corner (a deferred one, stored as MISSING, by its line).
+    let line = (0..raw.faces.len())
+        .find(|&f| raw.faces.range(f).any(|c| list.get(c).is_some_and(|&i| i != MISSING)))
+        .map(|f| raw.faces.line[f] as usize);
+    let line = match (line, deferred_line) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    let message = if k == 0 {
+        format!(
+            "{corners} corners refer to texture coordinates (`v/vt`), but the file has no `vt` lines; the mesh loads without UVs"
+        )
+    } else {
+        format!("{corners} corners refer to normals (`v//vn`, `v/vt/vn`), but the file has no `vn` lines; their normals are computed")
+    };
+    warnings.push(file, line, message);
+    if k == 0 {
+        raw.corners.clear_vt();
+    } else {
+        raw.corners.clear_vn();
+    }
+}
+
+/// Positive indices may point forward, so they are checked once the file is read.
+fn check_indices(raw: &RawObj, file: &str) -> Result<()> {
+    let (np, nt, nn) = (raw.positions.len(), raw.texcoords.len(), raw.normals.len());
+    let c = &raw.corners;
+    // One pass per list over plain integers (fast); a face is looked for only on failure.
+    let bad_v = c.v.iter().position(|&i| i as usize >= np);
+    let bad_t = c.vt_list().iter().position(|&i| i != MISSING && i as usize >= nt);
+    let bad_n = c.vn_list().iter().position(|&i| i != MISSING && i as usize >= nn);
+    let Some(first) = [bad_v, bad_t, bad_n].into_iter().flatten().min() else { return Ok(()) };
+    // The face of that corner, and within it the first bad corner, position first.
+    let face = (0..raw.faces.len()).find(|&f| raw.faces.range(f).contains(&first)).unwrap_or(0);
+    for ci in raw.faces.range(face) {
+        let bad = if c.v[ci] as usize >= np {
+            Some(("position", c.v[ci], np, "v"))
+        } else if c.vt(ci) != MISSING && c.vt(ci) as usize >= nt {
+            Some(("texture coordinate", c.vt(ci), nt, "vt"))
+        } else if c.vn(ci) != MISSING && c.vn(ci) as usize >= nn {
+            Some(("normal", c.vn(ci), nn, "vn"))
+        } else {
+            None
+        };
+        if let Some((kind, i, n, kw)) = bad {
+            return Err(Error::Obj {
+                path: file.to_string(),
+                line: Some(raw.faces.line[face] as usize),
+                message: format!("{kind} index {} is out of range: the file has {n} `{kw}` lines", u64::from(i) + 1),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The error for more corners than 32-bit indices can number, at the face where the count
+/// is reached, for a piece whose corners start at `corner_base`. Checked after the scan, so
+/// that pieces scanned in parallel (which do not know their corner base) give the same.
+pub(crate) fn corner_limit(raw: &RawObj, corner_base: usize, file: &str) -> Result<()> {
+    if corner_base + raw.corners.len() < MISSING as usize {
+        return Ok(());
+    }
+    let face = (0..raw.faces.len()).find(|&f| corner_base + raw.faces.range(f).end >= MISSING as usize).unwrap_or(0);
+    Err(Error::Obj {
+        path: file.to_string(),
+        line: raw.faces.line.get(face).map(|&l| l as usize),
+        message: format!("more than {} corners: too many for 32-bit indices", MISSING - 1),
+    })
+}
+
+/// Scans a whole file on one thread.
+pub(crate) fn scan(bytes: &[u8], file: &str, fast: bool) -> Result<(RawObj, Warnings)> {
+    let mut s = scan_piece(bytes, file, Start::FILE, fast);
+    corner_limit(&s.raw, 0, file)?;
+    if let Some(e) = s.error {
+        return Err(e);
+    }
+    finish(&mut s.raw, file, s.deferred, s.deferred_corners, &mut s.warnings)?;
+    Ok((s.raw, s.warnings))
 }
 
 #[cfg(test)]
@@ -531,15 +739,20 @@ mod tests {
         // The largest 0-based index that fits is accepted here and range-checked later.
         assert_eq!(resolve("4294967295", 3, "position"), Ok(4_294_967_294));
         assert!(resolve("4294967296", 3, "position").is_err());
+        for (raw, count) in [(1, 0), (-1, 3), (-3, 3), (-4, 3), (0, 3), (4_294_967_295, 0), (4_294_967_296, 0)] {
+            assert_eq!(fast_index(raw, count), resolve_value(raw, count, "position").ok(), "{raw} {count}");
+        }
     }
 
     #[test]
-    fn comments_start_only_at_a_token() {
-        assert_eq!(strip_comment(b"v 1 2 3 # c").0, b"v 1 2 3 ");
-        assert_eq!(strip_comment(b"v 1.#IND 0 0").0, b"v 1.#IND 0 0");
-        assert!(number("1.#IND").unwrap_err().contains("NaN"));
-        assert_eq!(number(".5"), Ok(0.5));
-        assert_eq!(number("-1e-3"), Ok(-0.001));
-        assert!(number("nan").is_err() && number("inf").is_err() && number("1e39").is_err());
+    fn indices_read_like_the_general_path() {
+        for w in ["1", "-1", "0", "-0", "007", "123456789012345678", "1234567890123456789", "+1", "", "-", "1a", "٣"] {
+            if let Some((x, end)) = index_at(w.as_bytes(), 0) {
+                assert_eq!(w[..end].parse::<i64>().ok(), Some(x), "{w}");
+            }
+        }
+        assert_eq!(index_at(b"12/3", 0), Some((12, 2)));
+        assert_eq!(index_at(b"1234567890123456789", 0), None);
+        assert_eq!(index_at(b"-", 0), None);
     }
 }

@@ -77,79 +77,114 @@ fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 /// Fewer than three corners give no triangles. The triangles always use corner numbers of
 /// the input, so attributes (UVs, normals) follow without interpolation.
 pub fn triangulate(points: &[DVec3]) -> Triangulation {
-    let n = points.len();
-    let newell = newell_normal(points);
-    let mut out =
-        Triangulation { triangles: Vec::with_capacity(n.saturating_sub(2)), newell, method: Method::Triangle };
-    if n < 3 {
-        return out;
-    }
-    if n == 3 {
-        out.triangles.push([0, 1, 2]);
-        return out;
-    }
-    let fan = |out: &mut Triangulation, method| {
-        out.triangles.clear();
-        out.triangles.extend((1..n - 1).map(|i| [0, i as u32, i as u32 + 1]));
-        out.method = method;
-    };
+    let mut t = Triangulator::default();
+    let (newell, method) = t.run(points);
+    Triangulation { triangles: t.triangles, newell, method }
+}
 
-    // Scale for the tolerances: the square of the polygon's size.
-    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let size2 = (hi - lo).length_squared();
-    let len = newell.length();
-    if !len.is_finite() || len <= 1e-12 * size2 {
-        fan(&mut out, Method::Degenerate);
-        return out;
-    }
+/// [`triangulate`] with its working memory kept between polygons, so a file of a million
+/// quads allocates nothing per face. The triangles of the last polygon are in
+/// `triangles`.
+#[derive(Debug, Default)]
+pub(crate) struct Triangulator {
+    pub triangles: Vec<[u32; 3]>,
+    p2: Vec<DVec2>,
+    prev: Vec<usize>,
+    next: Vec<usize>,
+}
 
-    // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
-    // so the polygon runs counter-clockwise in 2D.
-    let normal = newell / len;
-    let u = normal.any_orthonormal_vector();
-    let v = normal.cross(u);
-    let p2: Vec<DVec2> = points.iter().map(|p| *p - points[0]).map(|d| DVec2::new(d.dot(u), d.dot(v))).collect();
-    let eps = 1e-12 * size2;
+impl Triangulator {
+    /// Triangulates `points` into `self.triangles`; returns the Newell normal and the method.
+    pub fn run(&mut self, points: &[DVec3]) -> (DVec3, Method) {
+        let n = points.len();
+        let newell = newell_normal(points);
+        self.triangles.clear();
+        if n < 3 {
+            return (newell, Method::Triangle);
+        }
+        if n == 3 {
+            self.triangles.push([0, 1, 2]);
+            return (newell, Method::Triangle);
+        }
+        let fan = |t: &mut Vec<[u32; 3]>| {
+            t.clear();
+            t.extend((1..n - 1).map(|i| [0, i as u32, i as u32 + 1]));
+        };
 
-    if is_convex(&p2, eps) {
-        fan(&mut out, Method::ConvexFan);
-        return out;
+        // Scale for the tolerances: the square of the polygon's size.
+        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let size2 = (hi - lo).length_squared();
+        let len = newell.length();
+        if !len.is_finite() || len <= 1e-12 * size2 {
+            fan(&mut self.triangles);
+            return (newell, Method::Degenerate);
+        }
+
+        // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
+        // so the polygon runs counter-clockwise in 2D.
+        let normal = newell / len;
+        let u = normal.any_orthonormal_vector();
+        let v = normal.cross(u);
+        self.p2.clear();
+        self.p2.extend(points.iter().map(|p| *p - points[0]).map(|d| DVec2::new(d.dot(u), d.dot(v))));
+        let eps = 1e-12 * size2;
+
+        if is_convex(&self.p2, eps) {
+            fan(&mut self.triangles);
+            return (newell, Method::ConvexFan);
+        }
+        if n > MAX_CONCAVE_CORNERS {
+            // Callers check this limit first and report it; a fan keeps this function total.
+            fan(&mut self.triangles);
+            return (newell, Method::SelfIntersecting);
+        }
+        let method = ear_clip(&self.p2, eps, &mut self.prev, &mut self.next, &mut self.triangles);
+        (newell, method)
     }
-    if n > MAX_CONCAVE_CORNERS {
-        // Callers check this limit first and report it; a fan keeps this function total.
-        fan(&mut out, Method::SelfIntersecting);
-        return out;
-    }
-    out.method = Method::EarClipping;
-    ear_clip(&p2, eps, &mut out);
-    out
 }
 
 /// Convex and winding once: every turn is a left turn (or straight) and the turns add up
 /// to one full circle (a pentagram turns left everywhere but winds twice).
 fn is_convex(p: &[DVec2], eps: f64) -> bool {
     let n = p.len();
+    let turn = |i: usize| {
+        let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+        let (e0, e1) = (b - a, c - b);
+        (e0.perp_dot(e1), e0.dot(e1))
+    };
+    // A quad that turns left at every corner winds exactly once: its four turning angles,
+    // each between 0 and π, add up to a multiple of 2π below 4π. So the angles need not be
+    // added up (four `atan2` calls per quad, the most common face there is).
+    if n == 4 && (0..4).all(|i| turn(i).0 > eps) {
+        return true;
+    }
     let mut total_angle = 0.0;
     for i in 0..n {
-        let a = p[(i + n - 1) % n];
-        let b = p[i];
-        let c = p[(i + 1) % n];
-        let (e0, e1) = (b - a, c - b);
-        let cross = e0.perp_dot(e1);
+        let (cross, dot) = turn(i);
         if cross < -eps {
             return false;
         }
-        total_angle += cross.atan2(e0.dot(e1));
+        total_angle += cross.atan2(dot);
     }
     (total_angle - std::f64::consts::TAU).abs() < 1e-6
 }
 
-/// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out`.
-fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
+/// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out` and
+/// says whether the polygon was simple (`EarClipping`) or crossed itself.
+fn ear_clip(
+    p: &[DVec2],
+    eps: f64,
+    prev: &mut Vec<usize>,
+    next: &mut Vec<usize>,
+    out: &mut Vec<[u32; 3]>,
+) -> Method {
     let n = p.len();
+    let mut method = Method::EarClipping;
     // A doubly linked ring of the corners not yet cut off.
-    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
-    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    prev.clear();
+    prev.extend((0..n).map(|i| (i + n - 1) % n));
+    next.clear();
+    next.extend((0..n).map(|i| (i + 1) % n));
     let mut remaining = n;
     let mut start = 0;
     while remaining > 3 {
@@ -164,7 +199,7 @@ fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
                 if best_convex.is_none_or(|(_, t)| turn > t) {
                     best_convex = Some((i, turn));
                 }
-                if !any_corner_inside(p, &next, c, a, [a, i, c], eps) {
+                if !any_corner_inside(p, next, c, a, [a, i, c], eps) {
                     ear = Some(i);
                     break;
                 }
@@ -180,23 +215,24 @@ fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
             (Some(e), _, _) => e,
             (None, Some(c), _) => c,
             (None, None, Some((b, _))) => {
-                out.method = Method::SelfIntersecting;
+                method = Method::SelfIntersecting;
                 b
             }
             (None, None, None) => {
-                out.method = Method::SelfIntersecting;
+                method = Method::SelfIntersecting;
                 i
             }
         };
         let (a, c) = (prev[chosen], next[chosen]);
-        out.triangles.push([a as u32, chosen as u32, c as u32]);
+        out.push([a as u32, chosen as u32, c as u32]);
         next[a] = c;
         prev[c] = a;
         remaining -= 1;
         start = c;
     }
     let a = start;
-    out.triangles.push([prev[a] as u32, a as u32, next[a] as u32]);
+    out.push([prev[a] as u32, a as u32, next[a] as u32]);
+    method
 }
 
 /// Whether a remaining corner other than the ear's own lies inside or on the triangle
