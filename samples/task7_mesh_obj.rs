@@ -73,7 +73,7 @@ pub const ASSETS: [&str; 3] = ["assets/cube.obj", "assets/sphere.obj", "assets/h
 /// Loads a file with `MeshObjFile` (the task's constructor, plus the crease option).
 pub fn load(path: &Path, crease_angle_degrees: f32) -> Result<MeshObjFile> {
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
-    MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees })
+    MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees, ..Default::default() })
 }
 
 /// A JSON string literal.
