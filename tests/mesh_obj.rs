@@ -1,5 +1,6 @@
 //! `MeshObjFile` on one small file per feature and per hard case (`tests/obj/`), and on
-//! every malformed file (`tests/obj/bad/`), each with exact expected counts and values.
+//! every malformed file (`tests/obj/bad/`), each with exact expected counts and values; and
+//! parallel parsing against serial parsing on all of them, cut at every line.
 //!
 //! These tests need no GPU. Run them in release too (`cargo test --release --test
 //! mesh_obj`): overflow checks differ between the profiles, and bad input must give the
@@ -410,7 +411,7 @@ fn every_malformed_file_fails_with_the_right_line() {
         assert!(message.contains(&text), "{}: expected `{text}` in `{message}`", path.display());
         checked += 1;
     }
-    assert_eq!(checked, 23, "number of malformed files checked");
+    assert_eq!(checked, 24, "number of malformed files checked");
 }
 
 #[test]
@@ -449,4 +450,133 @@ fn fuzz_regression_vertical_tab_before_a_colour() {
     assert!(parvo::mesh_obj::load_mtl_bytes(artifact, path).is_err());
     let (ok, _) = parvo::mesh_obj::load_mtl_bytes(b"newmtl a\n\x0bKd 0.5\n", path).unwrap();
     assert_eq!(ok[0].diffuse, Some([0.5; 3]));
+}
+
+/// Everything a load gives, as text that differs wherever a bit differs (`{:?}` of an f32
+/// prints the shortest digits that read back to the same bits), except the timings.
+fn fingerprint(result: &parvo::Result<MeshObjFile>) -> String {
+    match result {
+        Err(e) => format!("error: {e}"),
+        Ok(m) => {
+            let s = m.stats();
+            format!(
+                "{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}",
+                m.positions(),
+                m.normals(),
+                m.uvs(),
+                m.indices(),
+                m.parts(),
+                m.materials(),
+                m.warnings(),
+                (
+                    s.positions,
+                    s.texcoords,
+                    s.normals,
+                    s.faces,
+                    s.vertices,
+                    s.triangles,
+                    s.objects,
+                    s.groups,
+                    s.bounds_min,
+                    s.bounds_max,
+                    s.surface_area,
+                    s.concave_faces
+                )
+            )
+        }
+    }
+}
+
+/// Parallel parsing cuts the file into `threads` pieces at line ends and joins them: the
+/// result must be the serial one, bit for bit, with the same warnings and the same first
+/// error (its line counted from the top of the file). Every file here is small, so the
+/// thread counts up to its number of lines put a cut after every line.
+#[test]
+fn serial_and_parallel_parsing_give_identical_meshes() {
+    let mut files = Vec::new();
+    for dir in ["tests/obj", "tests/obj/bad", "assets"] {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+        files.extend(
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|e| e == "obj")),
+        );
+    }
+    files.sort();
+    assert!(files.len() > 50, "{} files", files.len());
+    let mut compared = 0;
+    for path in &files {
+        let bytes = std::fs::read(path).unwrap();
+        let name = path.display().to_string();
+        let options =
+            |threads| ObjOptions { material_dir: path.parent().map(Path::to_path_buf), threads, ..Default::default() };
+        let serial = fingerprint(&MeshObjFile::from_bytes(&bytes, &name, &options(1)));
+        let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+        for threads in (0..=lines.min(64) + 1).filter(|&t| t != 1) {
+            let parallel = fingerprint(&MeshObjFile::from_bytes(&bytes, &name, &options(threads)));
+            assert!(parallel == serial, "{name} with {threads} threads:\n{parallel}\nserial:\n{serial}");
+            compared += 1;
+        }
+        // From a file, too (the text is freed before the mesh is built).
+        let from_file = fingerprint(&MeshObjFile::with_options(path, &options(3)));
+        assert!(from_file == serial, "{name} from the file");
+    }
+    assert!(compared > 500, "{compared} comparisons");
+}
+
+/// Issue 12: exporters that strip the `vn` lines often keep `v//vn` faces. Such a file loads
+/// with one warning (the first face, the number of corners) and computed unit normals, the
+/// same as for bare `v` faces.
+#[test]
+fn faces_that_refer_to_normals_a_file_does_not_have_get_computed_ones() {
+    let m = load("no_vn_lines.obj");
+    assert_eq!(m.warnings().len(), 1, "{:?}", m.warnings());
+    let w = &m.warnings()[0];
+    assert_eq!(w.line, Some(8));
+    assert!(w.message.starts_with("6 corners refer to normals"), "{}", w.message);
+    assert!(w.message.contains("no `vn` lines"), "{}", w.message);
+    assert_eq!((m.stats().normals, m.stats().vertices, m.stats().triangles), (0, 4, 2));
+    assert_unit_normals(&m);
+    assert!(m.normals().iter().all(|n| close(*n, Vec3::Z)));
+    // The same faces written as bare `v` corners give the same mesh.
+    let text = std::fs::read_to_string(obj("no_vn_lines.obj")).unwrap().replace("//1", "");
+    let bare = MeshObjFile::from_bytes(text.as_bytes(), "bare", &ObjOptions::default()).unwrap();
+    assert_eq!((bare.positions(), bare.normals(), bare.indices()), (m.positions(), m.normals(), m.indices()));
+    assert!(bare.warnings().is_empty());
+
+    // `v/vt/vn` with `vt` lines but no `vn`: UVs kept, normals computed, one warning.
+    let m = load("no_vn_lines_uv.obj");
+    assert_eq!(m.warnings().len(), 1, "{:?}", m.warnings());
+    assert_eq!(m.warnings()[0].line, Some(10));
+    assert!(m.warnings()[0].message.starts_with("4 corners refer to normals"));
+    assert_eq!(m.uvs().map(<[Vec2]>::len), Some(4));
+    assert!(m.normals().iter().all(|n| close(*n, Vec3::Z)));
+
+    // Relative indices into the missing list count the same way.
+    let m = load("no_vn_lines_relative.obj");
+    assert_eq!(m.warnings().len(), 1, "{:?}", m.warnings());
+    assert_eq!(m.warnings()[0].line, Some(5));
+    assert!(m.warnings()[0].message.starts_with("3 corners refer to normals"));
+    assert_unit_normals(&m);
+}
+
+/// Likewise `v/vt` faces in a file without `vt` lines: no UVs, one warning. A file that has
+/// such lines and an index beyond them stays an error (`tests/obj/bad/`).
+#[test]
+fn faces_that_refer_to_texture_coordinates_a_file_does_not_have_load_without_uvs() {
+    let m = load("no_vt_lines.obj");
+    assert!(m.uvs().is_none());
+    assert_eq!(m.warnings().len(), 1, "{:?}", m.warnings());
+    assert_eq!(m.warnings()[0].line, Some(7));
+    assert!(
+        m.warnings()[0].message.starts_with("6 corners refer to texture coordinates"),
+        "{}",
+        m.warnings()[0].message
+    );
+    assert_eq!(m.normals(), &[Vec3::Z; 4]);
+    let e = MeshObjFile::new(obj("bad/texcoord_out_of_range.obj")).unwrap_err();
+    assert!(e.to_string().contains("texture coordinate index 2 is out of range"), "{e}");
+    let e = MeshObjFile::new(obj("bad/normal_out_of_range.obj")).unwrap_err();
+    assert!(e.to_string().contains("normal index 7 is out of range"), "{e}");
 }

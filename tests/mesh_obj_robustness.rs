@@ -4,8 +4,10 @@
 //! (which needs a nightly compiler) and runs in every `cargo test`, debug and release.
 //!
 //! Each input must either load or return an error; a panic is caught, its input written to
-//! `target/robustness-failures/`, and the test fails listing them. Bounded in count and
-//! time (100 000 inputs or 8 s), so it never slows the suite by more than a few seconds.
+//! `target/robustness-failures/`, and the test fails listing them. Every OBJ input is also
+//! parsed in parallel (2 to 6 pieces), which must give exactly the serial result: the same
+//! mesh, warnings and first error. Bounded in count and time (100 000 inputs or 8 s), so it
+//! never slows the suite by more than a few seconds.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -88,6 +90,27 @@ const INTERESTING: &[&str] = &[
     "\u{b}Ks 1 2",
 ];
 
+/// Everything a load gives, as text that differs wherever a bit differs, except timings.
+fn fingerprint(result: &parvo::Result<MeshObjFile>) -> String {
+    match result {
+        Err(e) => format!("error: {e}"),
+        Ok(m) => {
+            let s = m.stats();
+            format!(
+                "{:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+                m.positions(),
+                m.normals(),
+                m.uvs(),
+                m.indices(),
+                m.parts(),
+                m.materials(),
+                m.warnings(),
+                (s.positions, s.texcoords, s.normals, s.faces, s.vertices, s.triangles, s.objects, s.groups),
+            ) + &format!(" {:?} {:?} {:?} {}", s.bounds_min, s.bounds_max, s.surface_area, s.concave_faces)
+        }
+    }
+}
+
 fn corpus() -> Vec<(PathBuf, Vec<u8>)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
@@ -166,7 +189,7 @@ fn mutated_corpus_never_panics() {
     let limit = env("PARVO_ROBUSTNESS_RUNS", 100_000) as usize;
     let budget = Duration::from_secs(env("PARVO_ROBUSTNESS_SECONDS", 8));
     let started = Instant::now();
-    let (mut runs, mut loaded, mut failures) = (0usize, 0usize, Vec::new());
+    let (mut runs, mut loaded, mut failures, mut differ) = (0usize, 0usize, Vec::new(), Vec::new());
     // Quiet the default panic message for caught panics; they are reported below.
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
@@ -177,37 +200,56 @@ fn mutated_corpus_never_panics() {
         mutate(&mut rng, &mut input, other);
         let is_mtl = path.extension().is_some_and(|e| e == "mtl");
         let options = if runs % 2 == 0 { ObjOptions::default() } else { with_materials.clone() };
+        let threads = 2 + runs % 5;
         let result = catch_unwind(AssertUnwindSafe(|| {
             if is_mtl {
-                load_mtl_bytes(&input, Path::new("fuzz.mtl")).is_ok()
+                (load_mtl_bytes(&input, Path::new("fuzz.mtl")).is_ok(), true)
             } else {
-                MeshObjFile::from_bytes(&input, "fuzz.obj", &options).is_ok_and(|m| {
+                let serial = MeshObjFile::from_bytes(&input, "fuzz.obj", &options);
+                let parallel = MeshObjFile::from_bytes(&input, "fuzz.obj", &ObjOptions { threads, ..options.clone() });
+                let same = fingerprint(&serial) == fingerprint(&parallel);
+                let ok = serial.is_ok_and(|m| {
                     // What loads must be consistent enough to upload.
                     let n = m.positions().len() as u32;
                     m.interleaved().is_ok() && m.indices().iter().all(|&i| i < n) && m.indices().len() % 3 == 0
-                })
+                });
+                (ok, same)
             }
         }));
         match result {
-            Ok(ok) => loaded += usize::from(ok),
+            Ok((ok, same)) => {
+                loaded += usize::from(ok);
+                if !same {
+                    differ.push(input);
+                }
+            }
             Err(_) => failures.push(input),
         }
         runs += 1;
     }
     std::panic::set_hook(hook);
     eprintln!(
-        "robustness: {runs} mutated inputs in {:.2} s, {loaded} loaded, {} errors, {} panics",
+        "robustness: {runs} mutated inputs in {:.2} s, {loaded} loaded, {} errors, {} panics, {} serial/parallel differences",
         started.elapsed().as_secs_f64(),
         runs - loaded - failures.len(),
-        failures.len()
+        failures.len(),
+        differ.len()
     );
-    if !failures.is_empty() {
+    if !failures.is_empty() || !differ.is_empty() {
         let dir = root.join("target/robustness-failures");
         std::fs::create_dir_all(&dir).unwrap();
         for (i, f) in failures.iter().enumerate() {
             std::fs::write(dir.join(format!("panic-{i}.obj")), f).unwrap();
         }
-        panic!("{} inputs panicked; they are in {}", failures.len(), dir.display());
+        for (i, f) in differ.iter().enumerate() {
+            std::fs::write(dir.join(format!("parallel-{i}.obj")), f).unwrap();
+        }
+        panic!(
+            "{} inputs panicked and {} loaded differently in parallel; they are in {}",
+            failures.len(),
+            differ.len(),
+            dir.display()
+        );
     }
     // The test must exercise both outcomes, or the mutations are too weak or too strong.
     assert!(loaded > runs / 20 && loaded < runs, "{loaded} of {runs} loaded");

@@ -82,8 +82,8 @@ pub(crate) fn scan(bytes: &[u8], file: &str, threads: usize, fast: bool) -> Resu
     for (k, (lines, elements)) in counts.iter().enumerate() {
         starts.push(Start { top: k == 0, ..next });
         next.line += lines;
-        for i in 0..3 {
-            next.before[i] += elements[i];
+        for (before, n) in next.before.iter_mut().zip(elements) {
+            *before += n;
         }
     }
     let scanned: Vec<Scanned> =

@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 use crate::error::{Error, Result};
 use crate::mesh_obj::raw::{FaceState, RawObj, MISSING, SMOOTH_DEFAULT};
-use crate::mesh_obj::text::{self, decode, fast_number, is_space, number, Warnings, Words};
+use crate::mesh_obj::text::{self, decode, fast_numbers, is_space, number, Warnings};
 
 /// Where a piece of the file starts: its first line and the `v`, `vt`, `vn` lines before
 /// it. The whole file starts at line 1 with nothing before it; parallel parsing cuts the
@@ -234,25 +234,9 @@ impl Scanner<'_> {
         self.statement(line, no)
     }
 
-    /// Reads up to `N` numbers; `None` if there are more or one is not a plain number.
-    #[inline]
-    fn fast_numbers<const N: usize>(rest: &[u8]) -> Option<([f32; N], usize)> {
-        let mut words = Words::new(rest);
-        let mut values = [0.0f32; N];
-        let mut n = 0;
-        while let Some(word) = words.next_word().ok()? {
-            if n == N {
-                return None;
-            }
-            values[n] = fast_number(word)?;
-            n += 1;
-        }
-        Some((values, n))
-    }
-
     fn fast_position(&mut self, rest: &[u8]) -> bool {
         // `v x y z [w]`; a colour (six numbers) and every error go to the general path.
-        match Self::fast_numbers::<4>(rest) {
+        match fast_numbers::<4>(rest) {
             Some((p, 3 | 4)) if self.counts()[0] < MISSING as usize - 1 => {
                 self.out.raw.positions.push([p[0], p[1], p[2]]);
                 true
@@ -262,7 +246,7 @@ impl Scanner<'_> {
     }
 
     fn fast_texcoord(&mut self, rest: &[u8]) -> bool {
-        match Self::fast_numbers::<3>(rest) {
+        match fast_numbers::<3>(rest) {
             Some((t, 1..=3)) if self.counts()[1] < MISSING as usize - 1 => {
                 self.out.raw.texcoords.push([t[0], t[1]]);
                 true
@@ -272,7 +256,7 @@ impl Scanner<'_> {
     }
 
     fn fast_normal(&mut self, rest: &[u8]) -> bool {
-        match Self::fast_numbers::<3>(rest) {
+        match fast_numbers::<3>(rest) {
             Some((n, 3)) if self.counts()[2] < MISSING as usize - 1 => match unit_normal(n) {
                 Some(u) => {
                     self.out.raw.normals.push(u);
@@ -544,21 +528,15 @@ impl Scanner<'_> {
 /// An index at `s[i..]`: an optional `-` and 1 to 18 digits (so no overflow); the value and
 /// the position after it, or `None`.
 #[inline]
-fn index_at(s: &[u8], mut i: usize) -> Option<(i64, usize)> {
+fn index_at(s: &[u8], i: usize) -> Option<(i64, usize)> {
     let negative = s.get(i) == Some(&b'-');
-    if negative {
-        i += 1;
+    let start = i + usize::from(negative);
+    let (value, n) = text::digits(s.get(start..)?);
+    if n == 0 || n > 18 {
+        return None;
     }
-    let start = i;
-    let mut value = 0i64;
-    while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|&d| d <= 9) {
-        value = value * 10 + i64::from(d);
-        i += 1;
-        if i - start > 18 {
-            return None;
-        }
-    }
-    (i > start).then_some((if negative { -value } else { value }, i))
+    let value = value as i64;
+    Some((if negative { -value } else { value }, start + n))
 }
 
 /// OBJ normals need not be unit length (the slide says so): normalise in f64 so tiny and
@@ -670,6 +648,13 @@ fn dangling(
 fn check_indices(raw: &RawObj, file: &str) -> Result<()> {
     let (np, nt, nn) = (raw.positions.len(), raw.texcoords.len(), raw.normals.len());
     let c = &raw.corners;
+    let max = c.max.map(|m| m as usize);
+    if (c.v.is_empty() || max[0] < np)
+        && (c.vt_list().is_empty() || max[1] < nt)
+        && (c.vn_list().is_empty() || max[2] < nn)
+    {
+        return Ok(());
+    }
     // One pass per list over plain integers (fast); a face is looked for only on failure.
     let bad_v = c.v.iter().position(|&i| i as usize >= np);
     let bad_t = c.vt_list().iter().position(|&i| i != MISSING && i as usize >= nt);
@@ -727,6 +712,103 @@ pub(crate) fn scan(bytes: &[u8], file: &str, fast: bool) -> Result<(RawObj, Warn
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh_obj::{MeshObjFile, ObjOptions};
+
+    /// The whole result as text, without the timings (`{:?}` of an f32 tells every bit).
+    fn fingerprint(result: Result<MeshObjFile>) -> String {
+        match result {
+            Err(e) => format!("error: {e}"),
+            Ok(mut m) => {
+                m.stats.load_time = Default::default();
+                m.stats.steps = Default::default();
+                format!("{m:?}")
+            }
+        }
+    }
+
+    /// The fast path may only ever give up, never differ: every test file, asset and a few
+    /// thousand mutations of them (tokens the fast path must hand over: signs, exponents,
+    /// non-ASCII bytes, vertical tabs, absurd indices, continuations) load the same with the
+    /// fast path on and off.
+    #[test]
+    fn fast_and_general_paths_load_the_same() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut inputs = Vec::new();
+        for dir in ["tests/obj", "tests/obj/bad", "assets"] {
+            let mut paths: Vec<_> = std::fs::read_dir(root.join(dir)).unwrap().map(|e| e.unwrap().path()).collect();
+            paths.sort();
+            inputs.extend(paths.into_iter().filter(|p| p.extension().is_some_and(|e| e == "obj")).map(|p| {
+                let mut bytes = std::fs::read(p).unwrap();
+                bytes.truncate(4000);
+                bytes
+            }));
+        }
+        let tokens: &[&[u8]] = &[
+            b"-1",
+            b"0",
+            b"-0",
+            b"1e5",
+            b"+2",
+            b"1.#IND",
+            b"nan",
+            b"inf",
+            b"/",
+            b"//",
+            b" ",
+            b"\t",
+            b"\r\n",
+            b"\\\n",
+            b"#",
+            "\u{fffd}".as_bytes(),
+            b"\xff",
+            b"v",
+            b"vt",
+            b"vn",
+            b"f",
+            b"s 1",
+            b"o x",
+            b"g y",
+            b"usemtl m",
+            b"\x0b",
+            b"99999999999999999999",
+            b".",
+            b"1.",
+            b".5",
+            b"16777217",
+            b"16.777217",
+            b"3.4e38",
+            b"1e-50",
+            b"123456789",
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |n: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as usize
+        };
+        let originals = inputs.len();
+        for k in 0..4000 {
+            let mut m = inputs[k % originals].clone();
+            for _ in 0..1 + next(3) {
+                let at = next(m.len() + 1);
+                let t = tokens[next(tokens.len())];
+                if next(2) == 0 && at < m.len() {
+                    let end = (at + 1 + next(4)).min(m.len());
+                    m.splice(at..end, t.iter().copied());
+                } else {
+                    m.splice(at..at, t.iter().copied());
+                }
+            }
+            inputs.push(m);
+        }
+        let options = ObjOptions::default();
+        for bytes in &inputs {
+            let fast = fingerprint(MeshObjFile::from_bytes_with(bytes, "t.obj", &options, true));
+            let general = fingerprint(MeshObjFile::from_bytes_with(bytes, "t.obj", &options, false));
+            assert!(fast == general, "{:?}\nfast: {fast}\ngeneral: {general}", String::from_utf8_lossy(bytes));
+        }
+    }
 
     #[test]
     fn relative_indices_resolve_without_overflow() {

@@ -20,6 +20,9 @@ pub(crate) struct Corners {
     pub v: Vec<u32>,
     vt: Vec<u32>,
     vn: Vec<u32>,
+    /// At least the largest `v`, `vt`, `vn` index pushed (so the range check after the
+    /// scan is one comparison per list when every index is in range).
+    pub max: [u32; 3],
 }
 
 impl Corners {
@@ -51,14 +54,27 @@ impl Corners {
 
     #[inline]
     pub fn push(&mut self, v: u32, vt: u32, vn: u32) {
-        for (list, i) in [(&mut self.vt, vt), (&mut self.vn, vn)] {
-            if i != MISSING || !list.is_empty() {
-                // The first corner that has one: the corners before it had none.
-                list.resize(self.v.len(), MISSING);
-                list.push(i);
-            }
+        if vt != MISSING || !self.vt.is_empty() {
+            Self::push_optional(&mut self.vt, &mut self.max[1], self.v.len(), vt);
         }
+        if vn != MISSING || !self.vn.is_empty() {
+            Self::push_optional(&mut self.vn, &mut self.max[2], self.v.len(), vn);
+        }
+        self.max[0] = self.max[0].max(v);
         self.v.push(v);
+    }
+
+    #[inline]
+    fn push_optional(list: &mut Vec<u32>, max: &mut u32, len: usize, i: u32) {
+        if list.len() < len {
+            // The first corner that has one: the corners before it had none.
+            list.reserve(len.max(1024));
+            list.resize(len, MISSING);
+        }
+        if i != MISSING {
+            *max = (*max).max(i);
+        }
+        list.push(i);
     }
 
     pub fn truncate(&mut self, n: usize) {
@@ -93,6 +109,9 @@ impl Corners {
     /// Appends the corners of the next part of the file.
     pub fn append(&mut self, mut later: Corners) {
         let n = self.v.len();
+        for k in 0..3 {
+            self.max[k] = self.max[k].max(later.max[k]);
+        }
         for (mine, theirs) in [(&mut self.vt, &mut later.vt), (&mut self.vn, &mut later.vn)] {
             if !theirs.is_empty() || !mine.is_empty() {
                 mine.resize(n, MISSING);

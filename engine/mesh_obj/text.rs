@@ -104,8 +104,10 @@ pub(crate) fn for_each_line<E>(
     let mut line_no = first_line;
     let mut at = 0;
     // As `bytes.split(b'\n')`: the piece after the last `\n` is a line too (often empty).
-    loop {
-        let end = memchr::memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |i| at + i);
+    // One iterator over the whole text: a new search per line would pay the SIMD set-up
+    // of `memchr` for every 30-byte line.
+    let ends = memchr::memchr_iter(b'\n', bytes).chain(std::iter::once(bytes.len()));
+    for end in ends {
         let raw = &bytes[at..end];
         let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
         if let Some(head) = raw.strip_suffix(b"\\") {
@@ -121,16 +123,13 @@ pub(crate) fn for_each_line<E>(
             f(&pending, pending_line)?;
             pending.clear();
         }
-        if end == bytes.len() {
-            break;
-        }
         at = end + 1;
         line_no += 1;
     }
     if !pending.is_empty() {
         f(&pending, pending_line)?;
     }
-    Ok(line_no - first_line + 1)
+    Ok(line_no - first_line)
 }
 
 /// The first word of a statement (up to white space), or an empty slice for a blank line
@@ -204,94 +203,133 @@ pub(crate) fn number(tok: &str) -> std::result::Result<f32, String> {
     }
 }
 
-/// A cursor over the words of one statement, for the fast paths: it never fails, it only
-/// says "not here" (`None`), and the caller then hands the whole line to the general path.
-pub(crate) struct Words<'a> {
-    rest: &'a [u8],
-}
-
-impl<'a> Words<'a> {
-    pub fn new(rest: &'a [u8]) -> Self {
-        Words { rest }
-    }
-
-    /// The next word; `Ok(None)` at the end of the statement or at a comment; `Err(())`
-    /// if the comment holds bytes that are not ASCII (the general path checks those).
-    #[inline]
-    pub fn next_word(&mut self) -> Result<Option<&'a [u8]>, ()> {
-        let start = self.rest.iter().position(|&b| !is_space(b)).unwrap_or(self.rest.len());
-        let rest = &self.rest[start..];
-        if rest.is_empty() {
-            self.rest = rest;
-            return Ok(None);
-        }
-        if rest[0] == b'#' {
-            self.rest = &[];
-            return if rest.is_ascii() { Ok(None) } else { Err(()) };
-        }
-        let end = rest.iter().position(|&b| is_space(b)).unwrap_or(rest.len());
-        self.rest = &rest[end..];
-        Ok(Some(&rest[..end]))
-    }
-}
-
-/// A finite `f32` from one word, exactly as `str::parse::<f32>` gives it, or `None` (not a
-/// number, not finite, or a form only the general path reads).
-#[inline]
-pub(crate) fn fast_number(word: &[u8]) -> Option<f32> {
-    if let Some(x) = short_decimal(word) {
-        return Some(x);
-    }
-    match fast_float2::parse::<f32, _>(word) {
-        Ok(x) if x.is_finite() => Some(x),
-        _ => None,
-    }
-}
-
 /// Powers of ten that are exact in `f32` (5^10 < 2^24).
 const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
 
-/// The most common number in an OBJ file, `[-]digits.digits` with at most 7 significant
-/// digits and 10 after the point, the quick way: `m / 10^k` in `f32`. Both are exact in
-/// `f32` (m < 10^7 < 2^24, 10^k ≤ 10^10), and IEEE division rounds correctly, so this is the
-/// nearest `f32` to the decimal, as a full parser gives (Clinger's fast path). `None` for
-/// everything else.
+/// The fast path's numbers: up to `N` finite `f32`s separated by white space (a comment may
+/// follow), exactly as `str::parse::<f32>` reads them, and how many there were; `None` for
+/// more than `N`, a word that is not a finite number, or a comment that is not ASCII.
+///
+/// The common form, `[-]digits[.digits]` whose digits read as one integer m are at most
+/// 2^24, with at most 10 after the point, is read in the same pass that finds the word:
+/// `m / 10^k` in `f32`. Both are exact in `f32` (every integer up to 2^24 is, and 10^k ≤
+/// 10^10 is) and IEEE division rounds correctly, so that is the nearest `f32` to the
+/// decimal, as a full parser gives (Clinger's fast path). Every other word (exponents,
+/// more digits, a `+`) goes to `fast-float2`, which rounds exactly as well.
 #[inline]
-fn short_decimal(word: &[u8]) -> Option<f32> {
-    let (negative, digits) = match word.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, word),
-    };
-    let (mut mantissa, mut significant, mut after_point) = (0u32, 0u32, 0usize);
-    let (mut point, mut any) = (false, false);
-    for &b in digits {
-        if b == b'.' {
-            if point {
-                return None;
-            }
-            point = true;
-            continue;
+pub(crate) fn fast_numbers<const N: usize>(s: &[u8]) -> Option<([f32; N], usize)> {
+    let mut values = [0.0f32; N];
+    let (mut n, mut i) = (0, 0);
+    loop {
+        while i < s.len() && is_space(s[i]) {
+            i += 1;
         }
+        if i == s.len() {
+            return Some((values, n));
+        }
+        if s[i] == b'#' {
+            return s[i..].is_ascii().then_some((values, n));
+        }
+        if n == N {
+            return None;
+        }
+        let start = i;
+        let negative = s[i] == b'-';
+        i += usize::from(negative);
+        let (whole, a) = digits(&s[i..]);
+        i += a;
+        let (mut fraction, mut b) = (0, 0);
+        let point = s.get(i) == Some(&b'.');
+        if point {
+            (fraction, b) = digits(&s[i + 1..]);
+            i += 1 + b;
+        }
+        let ends = s.get(i).is_none_or(|&c| is_space(c));
+        // The digits as one integer: at most 19 of them fit in u64 without overflow.
+        let mantissa = (a + b <= 19).then(|| whole * POW10_U64[b] + fraction);
+        values[n] = match mantissa {
+            Some(m) if ends && a + b > 0 && m <= 1 << 24 && b < POW10.len() => {
+                let x = m as f32 / POW10[b];
+                if negative {
+                    -x
+                } else {
+                    x
+                }
+            }
+            _ => {
+                while i < s.len() && !is_space(s[i]) {
+                    i += 1;
+                }
+                match fast_float2::parse::<f32, _>(&s[start..i]) {
+                    Ok(x) if x.is_finite() => x,
+                    _ => return None,
+                }
+            }
+        };
+        n += 1;
+    }
+}
+
+/// The decimal digits at the start of `s`: their value (wrapping beyond 19 digits, which
+/// callers refuse) and how many there are.
+///
+/// Eight bytes are looked at at once where the text allows ("SWAR", SIMD within a
+/// register): a byte is a digit when subtracting `'0'` does not wrap and adding `0x46`
+/// does not reach `0x80`; the lowest byte where either shows is the first non-digit (a
+/// borrow or carry only moves towards later bytes, so it cannot hide an earlier one). The
+/// digits before it are then combined by three multiplications instead of one per digit.
+#[inline]
+pub(crate) fn digits(s: &[u8]) -> (u64, usize) {
+    let (mut value, mut n) = (0u64, 0usize);
+    while let Some(chunk) = s.get(n..n + 8).and_then(|c| <[u8; 8]>::try_from(c).ok()) {
+        let word = u64::from_le_bytes(chunk);
+        let x = word.wrapping_sub(0x3030_3030_3030_3030);
+        let not_digit = (x | word.wrapping_add(0x4646_4646_4646_4646)) & 0x8080_8080_8080_8080;
+        let k = (not_digit.trailing_zeros() / 8) as usize; // 8 when all eight are digits
+        if k == 0 {
+            return (value, n);
+        }
+        // Keep the k digits, moved to the top (the first digit is the lowest byte), so the
+        // bytes below them read as leading zeros.
+        let top = x << (8 * (8 - k));
+        value = value.wrapping_mul(POW10_U64[k]).wrapping_add(eight_digits(top));
+        n += k;
+        if k < 8 {
+            return (value, n);
+        }
+    }
+    for &b in &s[n..] {
         let d = b.wrapping_sub(b'0');
         if d > 9 {
-            return None;
+            break;
         }
-        any = true;
-        after_point += usize::from(point);
-        if mantissa == 0 && d == 0 {
-            continue; // a leading zero is not significant
-        }
-        mantissa = mantissa * 10 + u32::from(d);
-        significant += 1;
-        if significant > 7 {
-            return None;
-        }
+        value = value.wrapping_mul(10).wrapping_add(u64::from(d));
+        n += 1;
     }
-    if !any || after_point >= POW10.len() {
-        return None;
+    (value, n)
+}
+
+/// Powers of ten as integers, 10^0 to 10^19 (the largest below 2^64).
+const POW10_U64: [u64; 20] = {
+    let mut p = [1u64; 20];
+    let mut i = 1;
+    while i < 20 {
+        p[i] = p[i - 1] * 10;
+        i += 1;
     }
-    let x = mantissa as f32 / POW10[after_point];
-    Some(if negative { -x } else { x })
+    p
+};
+
+/// The value of eight digit values 0 to 9 held in the bytes of `x`, the first (most
+/// significant) in the lowest byte: pairs, then fours, then all eight, each step one
+/// multiplication on the whole register (as in `fast_float` and simdjson).
+#[inline]
+fn eight_digits(x: u64) -> u64 {
+    let x = x.wrapping_mul(10).wrapping_add(x >> 8); // pairs: 10 a + b in every other byte
+    let pairs = x & 0x0000_00FF_0000_00FF;
+    let pairs2 = (x >> 16) & 0x0000_00FF_0000_00FF;
+    let x = pairs.wrapping_mul(100 + (1_000_000 << 32)).wrapping_add(pairs2.wrapping_mul(1 + (10_000 << 32)));
+    (x >> 32) & 0xFFFF_FFFF
 }
 
 #[cfg(test)]
@@ -357,7 +395,7 @@ mod tests {
             all.push(w.as_bytes().to_vec());
         }
         for w in &all {
-            let fast = fast_number(w);
+            let fast = fast_numbers::<1>(w).filter(|r| r.1 == 1).map(|r| r.0[0]);
             let std = std::str::from_utf8(w).ok().and_then(|s| s.parse::<f32>().ok()).filter(|x| x.is_finite());
             if let Some(x) = fast {
                 assert_eq!(Some(x.to_bits()), std.map(f32::to_bits), "{:?}", String::from_utf8_lossy(w));
@@ -365,8 +403,8 @@ mod tests {
         }
     }
 
-    /// The short-decimal path on numbers as exporters print them (`{:.6}`, `%g`, 1 to 9
-    /// digits with the point anywhere), against `str::parse`.
+    /// Numbers as exporters print them (`{:.6}`, `%g`: 1 to 10 digits, the point anywhere,
+    /// a sign) against `str::parse`, and the cases around the short path's limits.
     #[test]
     fn short_decimals_agree_with_std() {
         let mut state = 0x1234_5678_9abc_def0u64;
@@ -378,7 +416,7 @@ mod tests {
         };
         let mut checked = 0;
         for _ in 0..400_000 {
-            let digits = 1 + (next() % 9) as usize;
+            let digits = 1 + (next() % 10) as usize;
             let point = (next() % (digits as u64 + 2)) as usize;
             let mut w = String::new();
             if next() % 2 == 0 {
@@ -390,17 +428,53 @@ mod tests {
                 }
                 w.push(char::from(b'0' + (next() % 10) as u8));
             }
-            if let Some(x) = short_decimal(w.as_bytes()) {
-                assert_eq!(x.to_bits(), w.parse::<f32>().unwrap().to_bits(), "{w}");
-                checked += 1;
-            }
+            let (x, n) = fast_numbers::<1>(w.as_bytes()).unwrap();
+            assert_eq!((n, x[0].to_bits()), (1, w.parse::<f32>().unwrap().to_bits()), "{w}");
+            checked += 1;
         }
-        assert!(checked > 100_000, "{checked}");
-        for w in ["0.1", "0.3", "1677721", "1.000000", "-0.000000", "0.0000000001", ".5", "5.", "-.5"] {
-            assert_eq!(short_decimal(w.as_bytes()).map(f32::to_bits), w.parse::<f32>().ok().map(f32::to_bits), "{w}");
+        assert_eq!(checked, 400_000);
+        let one = |w: &str| fast_numbers::<1>(w.as_bytes()).map(|r| (r.1, r.0[0].to_bits()));
+        for w in ["0.1", "0.3", "16777216", "16777217", "16.777216", "99.999999", "1.000000", "-0.000000", "1e-3"] {
+            assert_eq!(one(w), Some((1, w.parse::<f32>().unwrap().to_bits())), "{w}");
         }
-        for w in ["", ".", "-", "1..2", "1e5", "+1", "12345678", "0.00000000001"] {
-            assert_eq!(short_decimal(w.as_bytes()), None, "{w}");
+        for w in [".5", "5.", "-.5", "+1", "0.00000000001", "123456789012345678901234567890.5"] {
+            assert_eq!(one(w), Some((1, w.parse::<f32>().unwrap().to_bits())), "{w}");
+        }
+        for w in [".", "-", "1..2", "1.#IND", "1e", "nan", "inf", "1e39", "0x1", "1,5"] {
+            assert_eq!(one(w), None, "{w}");
+        }
+        assert_eq!(one(""), Some((0, 0)));
+        let three = fast_numbers::<3>(b" 1 -2.5\t3e1 # note").unwrap();
+        assert_eq!(three, ([1.0, -2.5, 30.0], 3));
+        assert_eq!(fast_numbers::<2>(b"1 2 3"), None);
+        assert_eq!(fast_numbers::<3>("1 2 # caf\u{e9}".as_bytes()), None);
+    }
+
+    #[test]
+    fn digits_are_counted_and_read_eight_at_a_time() {
+        for w in [
+            "",
+            "x",
+            "0",
+            "7/",
+            "12345678",
+            "123456789",
+            "1234567/8",
+            "00000000000000000001 ",
+            "99999999999999999",
+            "1 2",
+        ] {
+            let n = w.bytes().take_while(u8::is_ascii_digit).count();
+            let value = w[..n].parse::<u64>().unwrap_or(0);
+            assert_eq!(digits(w.as_bytes()), (value, n), "{w:?}");
+        }
+        // Every byte value after two digits, inside one group of eight: a digit continues the
+        // run, anything else ends it there.
+        for b in 0..=255u8 {
+            let w = [b'4', b'2', b, b'1', b'1', b'1', b'1', b'1', b'1', b'1'];
+            let expect =
+                if b.is_ascii_digit() { (format!("42{}1111111", b - b'0').parse().unwrap(), 10) } else { (42, 2) };
+            assert_eq!(digits(&w), expect, "{b}");
         }
     }
 

@@ -147,37 +147,41 @@ impl Triangulator {
 /// to one full circle (a pentagram turns left everywhere but winds twice).
 fn is_convex(p: &[DVec2], eps: f64) -> bool {
     let n = p.len();
+    // The edges into and out of corner i (no `%`: an integer division per use is slow).
     let turn = |i: usize| {
-        let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
-        let (e0, e1) = (b - a, c - b);
-        (e0.perp_dot(e1), e0.dot(e1))
+        let a = p[if i == 0 { n - 1 } else { i - 1 }];
+        let c = p[if i + 1 == n { 0 } else { i + 1 }];
+        (p[i] - a, c - p[i])
     };
-    // A quad that turns left at every corner winds exactly once: its four turning angles,
-    // each between 0 and π, add up to a multiple of 2π below 4π. So the angles need not be
-    // added up (four `atan2` calls per quad, the most common face there is).
-    if n == 4 && (0..4).all(|i| turn(i).0 > eps) {
-        return true;
-    }
-    let mut total_angle = 0.0;
+    // Where every turn is clearly to the left (each between 0 and π), the turns add up to
+    // 2π times the number of times the edge direction passes the +x direction, which is
+    // when an edge pointing down (y < 0) is followed by one pointing up. So no `atan2` is
+    // needed (one per corner, for nearly every face of a file): only polygons with a
+    // nearly straight corner have their angles added up.
+    let (mut all_left, mut passes) = (true, 0);
     for i in 0..n {
-        let (cross, dot) = turn(i);
+        let (e0, e1) = turn(i);
+        let cross = e0.perp_dot(e1);
         if cross < -eps {
             return false;
         }
-        total_angle += cross.atan2(dot);
+        all_left &= cross > eps;
+        passes += usize::from(e0.y < 0.0 && e1.y >= 0.0);
+    }
+    if all_left {
+        return passes == 1;
+    }
+    let mut total_angle = 0.0;
+    for i in 0..n {
+        let (e0, e1) = turn(i);
+        total_angle += e0.perp_dot(e1).atan2(e0.dot(e1));
     }
     (total_angle - std::f64::consts::TAU).abs() < 1e-6
 }
 
 /// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out` and
 /// says whether the polygon was simple (`EarClipping`) or crossed itself.
-fn ear_clip(
-    p: &[DVec2],
-    eps: f64,
-    prev: &mut Vec<usize>,
-    next: &mut Vec<usize>,
-    out: &mut Vec<[u32; 3]>,
-) -> Method {
+fn ear_clip(p: &[DVec2], eps: f64, prev: &mut Vec<usize>, next: &mut Vec<usize>, out: &mut Vec<[u32; 3]>) -> Method {
     let n = p.len();
     let mut method = Method::EarClipping;
     // A doubly linked ring of the corners not yet cut off.
@@ -327,6 +331,68 @@ mod tests {
         let t = triangulate(&line);
         assert_eq!(t.method, Method::Degenerate);
         assert_eq!(t.triangles.len(), 2);
+    }
+
+    /// The convexity test without angles must decide as the one that adds up `atan2` turns
+    /// (the test before issue 12), on random polygons of every kind: convex, star-shaped,
+    /// winding twice, with straight corners, with repeated corners, tiny and huge.
+    #[test]
+    fn convexity_without_angles_decides_as_with_angles() {
+        fn by_angles(p: &[DVec2], eps: f64) -> bool {
+            let n = p.len();
+            let mut total = 0.0;
+            for i in 0..n {
+                let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+                let (e0, e1) = (b - a, c - b);
+                let cross = e0.perp_dot(e1);
+                if cross < -eps {
+                    return false;
+                }
+                total += cross.atan2(e0.dot(e1));
+            }
+            (total - std::f64::consts::TAU).abs() < 1e-6
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut convex, mut not) = (0, 0);
+        for k in 0..20_000 {
+            let n = 4 + k % 9;
+            let scale = [1e-6, 1.0, 1e6][k % 3];
+            let winding = if k % 7 == 0 { 2.0 } else { 1.0 };
+            let mut angles: Vec<f64> = (0..n).map(|_| unit() * std::f64::consts::TAU * winding).collect();
+            if k % 5 != 0 {
+                angles.sort_by(f64::total_cmp);
+            }
+            let mut p: Vec<DVec2> = angles
+                .iter()
+                .map(|a| {
+                    let r = if k % 4 == 1 { 0.5 + unit() } else { 1.0 };
+                    DVec2::new(a.cos(), a.sin()) * r * scale
+                })
+                .collect();
+            if k % 11 == 0 {
+                // A straight corner: the midpoint of the next edge.
+                let m = (p[1] + p[2]) * 0.5;
+                p.insert(2, m);
+            }
+            if k % 13 == 0 {
+                p.insert(1, p[0]);
+            }
+            let eps = 1e-12 * scale * scale;
+            let expected = by_angles(&p, eps);
+            assert_eq!(is_convex(&p, eps), expected, "{p:?}");
+            if expected {
+                convex += 1;
+            } else {
+                not += 1;
+            }
+        }
+        assert!(convex > 2000 && not > 2000, "{convex} convex, {not} not");
     }
 
     #[test]
