@@ -80,7 +80,12 @@ pub(crate) fn build(
     let started = Instant::now();
     let nf = raw.faces.len();
     let mut face_normals = FaceNormals::with_capacity(if need_normals { nf } else { 0 });
-    let mut indices: Vec<u32> = Vec::with_capacity(3 * (raw.corners.len() - 2 * nf));
+    // In a file of triangles the index list is the corner list itself (corner i is index i),
+    // so it is not written here: the corners' vertex numbers become the indices at the end,
+    // and the memory peak (during the normals) is one list lower.
+    let implicit = raw.faces.all_triangles();
+    let mut indices: Vec<u32> = Vec::with_capacity(if implicit { 0 } else { 3 * (raw.corners.len() - 2 * nf) });
+    let mut index_count = 0usize;
     let mut parts: Vec<MeshPart> = Vec::new();
     let (mut objects, mut groups) = (vec![false; raw.objects.len()], vec![false; raw.groups.len()]);
     let mut concave = 0;
@@ -98,13 +103,13 @@ pub(crate) fn build(
                 object: object.clone(),
                 group: group.clone(),
                 material,
-                first_index: indices.len() as u32,
+                first_index: index_count as u32,
                 index_count: 0,
             });
         }
         objects[state.object as usize] = true;
         groups[state.group as usize] = true;
-        let part_start = indices.len();
+        let part_start = index_count;
         for f in *first_face as usize..end_face {
             let range = raw.faces.range(f);
             let base = range.start as u32;
@@ -114,7 +119,10 @@ pub(crate) fn build(
                     let (a, b, c) = (pos(v[0]), pos(v[1]), pos(v[2]));
                     face_normals.push((b - a).cross(c - a));
                 }
-                indices.extend_from_slice(&[base, base + 1, base + 2]);
+                if !implicit {
+                    indices.extend_from_slice(&[base, base + 1, base + 2]);
+                }
+                index_count += 3;
                 continue;
             }
             points.clear();
@@ -146,9 +154,10 @@ pub(crate) fn build(
                 face_normals.push(newell);
             }
             indices.extend(triangulator.triangles.iter().flat_map(|t| t.map(|i| base + i)));
+            index_count += 3 * triangulator.triangles.len();
         }
         if let Some(p) = parts.last_mut() {
-            p.index_count += (indices.len() - part_start) as u32;
+            p.index_count += (index_count - part_start) as u32;
         }
     }
     steps.triangulate = started.elapsed();
@@ -234,10 +243,14 @@ pub(crate) fn build(
         }
     }
     drop(normal_table);
-    for i in indices.iter_mut() {
-        *i = vertex_of_corner[*i as usize];
+    if implicit {
+        indices = vertex_of_corner;
+    } else {
+        for i in indices.iter_mut() {
+            *i = vertex_of_corner[*i as usize];
+        }
+        drop(vertex_of_corner);
     }
-    drop(vertex_of_corner);
     steps.vertices = started.elapsed();
 
     // Step 5: warnings for unknown materials, statistics.
