@@ -55,9 +55,12 @@ report: build
 	@mkdir -p out/report
 	@set -e; for r in $(REPORTS); do echo "== $$r"; ./target/release/examples/$$r; done
 
-# OBJ loading speed: MeshObjFile against bare tobj on a generated file of a million triangles.
-bench: build
-	./target/release/examples/bench_obj_load
+# OBJ loading: MeshObjFile (serial and parallel) against bare tobj on generated scan-like,
+# modelled and awkward files of 100k, 1M and 2M triangles (plus glmark2-data's bunny.obj where
+# installed): speed, time per step, peak memory. Tables to stdout, CSV and Markdown to out/report/.
+# Takes a few minutes; not part of `make test`.
+bench: deps
+	$(CARGO) run --release --example bench_obj_load -- --out out/report
 
 clean:
 	rm -rf out target/screenshots
