@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 use crate::error::{Error, Result};
 use crate::mesh_obj::raw::{FaceState, RawObj, MISSING, SMOOTH_DEFAULT};
-use crate::mesh_obj::text::{self, decode, fast_numbers, is_space, number, Warnings};
+use crate::mesh_obj::text::{self, decode, fast_numbers, is_blank, is_space, number, statement_end, Warnings};
 
 /// Where a piece of the file starts: its first line and the `v`, `vt`, `vn` lines before
 /// it. The whole file starts at line 1 with nothing before it; parallel parsing cuts the
@@ -195,8 +195,27 @@ pub(crate) fn scan_piece(bytes: &[u8], file: &str, start: Start, fast: bool) -> 
         state,
         fast,
     };
-    if let Err(e) = text::for_each_line(bytes, start.line, |line, no| s.line(line, no)) {
-        s.out.error = Some(e);
+    // One statement at a time: the fast path reads a whole line and says how many bytes it
+    // used, or gives up; then the general path reads the statement (with its `\`-continued
+    // lines). The line numbers are counted as `text::for_each_line` counts them.
+    let (mut at, mut no) = (0, start.line);
+    while at < bytes.len() {
+        let rest = &bytes[at..];
+        if let Some(used) = s.fast.then(|| s.fast_line(rest, no)).flatten() {
+            at += used;
+            no += 1;
+            continue;
+        }
+        match s.general(rest, no) {
+            Ok((used, lines)) => {
+                at += used;
+                no += lines;
+            }
+            Err(e) => {
+                s.out.error = Some(e);
+                break;
+            }
+        }
     }
     s.out.end_state = s.state;
     s.out
@@ -214,90 +233,113 @@ impl Scanner<'_> {
         [self.before[0] + r.positions.len(), self.before[1] + r.texcoords.len(), self.before[2] + r.normals.len()]
     }
 
+    /// The fast path for one line at the start of `s`: the bytes used (through the LF), or
+    /// `None` with nothing changed.
     #[inline]
-    fn line(&mut self, line: &[u8], no: usize) -> Result<()> {
-        if self.fast {
-            let start = line.iter().position(|&b| !is_space(b)).unwrap_or(line.len());
-            let done = match &line[start..] {
-                [] => true,
-                [b'#', ..] => line.is_ascii(),
-                [b'v', w, rest @ ..] if is_space(*w) => self.fast_position(rest),
-                [b'v', b't', w, rest @ ..] if is_space(*w) => self.fast_texcoord(rest),
-                [b'v', b'n', w, rest @ ..] if is_space(*w) => self.fast_normal(rest),
-                [b'f', w, rest @ ..] if is_space(*w) => self.fast_face(rest, no),
-                _ => false,
-            };
-            if done {
-                return Ok(());
-            }
-        }
-        self.statement(line, no)
+    fn fast_line(&mut self, s: &[u8], no: usize) -> Option<usize> {
+        let start = s.iter().position(|&b| !is_blank(b)).unwrap_or(s.len());
+        let rest = &s[start..];
+        let used = match rest {
+            [] | [b'\n', ..] | [b'#', ..] => statement_end(rest, 0),
+            [b'v', w, ..] if is_blank(*w) => self.fast_position(&rest[2..]).map(|u| u + 2),
+            [b'v', b't', w, ..] if is_blank(*w) => self.fast_texcoord(&rest[3..]).map(|u| u + 3),
+            [b'v', b'n', w, ..] if is_blank(*w) => self.fast_normal(&rest[3..]).map(|u| u + 3),
+            [b'f', w, ..] if is_blank(*w) => self.fast_face(&rest[2..], no).map(|u| u + 2),
+            _ => None,
+        };
+        used.map(|u| u + start)
     }
 
-    fn fast_position(&mut self, rest: &[u8]) -> bool {
+    /// The general path for one statement at the start of `s`, joined over `\`-continued
+    /// lines as `text::for_each_line` joins them: the bytes and lines used.
+    fn general(&mut self, s: &[u8], no: usize) -> Result<(usize, usize)> {
+        let mut pending: Vec<u8> = Vec::new();
+        let (mut at, mut lines) = (0, 0);
+        loop {
+            let end = memchr::memchr(b'\n', &s[at..]).map_or(s.len(), |k| at + k);
+            let raw = &s[at..end];
+            let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+            lines += 1;
+            let used = (end + 1).min(s.len());
+            if let Some(head) = raw.strip_suffix(b"\\") {
+                pending.extend_from_slice(head);
+                pending.push(b' ');
+                if end < s.len() {
+                    at = end + 1;
+                    continue;
+                }
+                self.statement(&pending, no)?;
+            } else if pending.is_empty() {
+                self.statement(raw, no)?;
+            } else {
+                pending.extend_from_slice(raw);
+                self.statement(&pending, no)?;
+            }
+            return Ok((used, lines));
+        }
+    }
+
+    fn fast_position(&mut self, rest: &[u8]) -> Option<usize> {
         // `v x y z [w]`; a colour (six numbers) and every error go to the general path.
         match fast_numbers::<4>(rest) {
-            Some((p, 3 | 4)) if self.counts()[0] < MISSING as usize - 1 => {
+            Some((p, 3 | 4, used)) if self.counts()[0] < MISSING as usize - 1 => {
                 self.out.raw.positions.push([p[0], p[1], p[2]]);
-                true
+                Some(used)
             }
-            _ => false,
+            _ => None,
         }
     }
 
-    fn fast_texcoord(&mut self, rest: &[u8]) -> bool {
+    fn fast_texcoord(&mut self, rest: &[u8]) -> Option<usize> {
         match fast_numbers::<3>(rest) {
-            Some((t, 1..=3)) if self.counts()[1] < MISSING as usize - 1 => {
+            Some((t, 1..=3, used)) if self.counts()[1] < MISSING as usize - 1 => {
                 self.out.raw.texcoords.push([t[0], t[1]]);
-                true
+                Some(used)
             }
-            _ => false,
+            _ => None,
         }
     }
 
-    fn fast_normal(&mut self, rest: &[u8]) -> bool {
+    fn fast_normal(&mut self, rest: &[u8]) -> Option<usize> {
         match fast_numbers::<3>(rest) {
-            Some((n, 3)) if self.counts()[2] < MISSING as usize - 1 => match unit_normal(n) {
-                Some(u) => {
-                    self.out.raw.normals.push(u);
-                    true
-                }
-                None => false, // zero length: the general path warns
-            },
-            _ => false,
+            // A zero-length normal goes to the general path, which warns.
+            Some((n, 3, used)) if self.counts()[2] < MISSING as usize - 1 => {
+                let u = unit_normal(n)?;
+                self.out.raw.normals.push(u);
+                Some(used)
+            }
+            _ => None,
         }
     }
 
-    fn fast_face(&mut self, rest: &[u8], no: usize) -> bool {
+    fn fast_face(&mut self, rest: &[u8], no: usize) -> Option<usize> {
         let counts = self.counts();
         let first = self.out.raw.corners.len();
         match self.fast_corners(rest, counts) {
-            Some(()) if (3..=MAX_FACE_CORNERS).contains(&(self.out.raw.corners.len() - first)) => {
+            Some(used) if (3..=MAX_FACE_CORNERS).contains(&(self.out.raw.corners.len() - first)) => {
                 let end = self.out.raw.corners.len();
                 self.push_face(first, end, no);
-                true
+                Some(used)
             }
             _ => {
                 self.out.raw.corners.truncate(first);
-                false
+                None
             }
         }
     }
 
     /// Reads the corners of a face in one pass over the bytes: `v`, `v/vt`, `v//vn`,
-    /// `v/vt/vn` words (an empty part is no index, as in the general path's split at `/`).
+    /// `v/vt/vn` words (an empty part is no index, as in the general path's split at `/`),
+    /// up to the end of the line; the bytes used.
     #[inline]
-    fn fast_corners(&mut self, s: &[u8], counts: [usize; 3]) -> Option<()> {
+    fn fast_corners(&mut self, s: &[u8], counts: [usize; 3]) -> Option<usize> {
         let mut i = 0;
         loop {
-            while i < s.len() && is_space(s[i]) {
+            while i < s.len() && is_blank(s[i]) {
                 i += 1;
             }
-            if i == s.len() {
-                return Some(());
-            }
-            if s[i] == b'#' {
-                return s[i..].is_ascii().then_some(());
+            if matches!(s.get(i), None | Some(b'\n' | b'#')) {
+                return statement_end(s, i);
             }
             let (v, j) = index_at(s, i)?;
             i = j;

@@ -206,9 +206,39 @@ pub(crate) fn number(tok: &str) -> std::result::Result<f32, String> {
 /// Powers of ten that are exact in `f32` (5^10 < 2^24).
 const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
 
-/// The fast path's numbers: up to `N` finite `f32`s separated by white space (a comment may
-/// follow), exactly as `str::parse::<f32>` reads them, and how many there were; `None` for
-/// more than `N`, a word that is not a finite number, or a comment that is not ASCII.
+/// White space inside a line: space, tab, CR, form feed (the `u8::is_ascii_whitespace` set
+/// without the LF that ends a line).
+#[inline]
+pub(crate) fn is_blank(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\r' | b'\x0c')
+}
+
+/// Where a statement that the fast path has read ends, at `s[i..]`: blanks, then the LF
+/// (or the end of the text), possibly after a comment. The bytes used up to and including
+/// the LF, or `None` if something else follows, or the comment holds bytes that are not
+/// ASCII or ends in a `\` that continues it (the general path deals with those).
+#[inline]
+pub(crate) fn statement_end(s: &[u8], mut i: usize) -> Option<usize> {
+    while i < s.len() && is_blank(s[i]) {
+        i += 1;
+    }
+    match s.get(i) {
+        None => Some(s.len()),
+        Some(b'\n') => Some(i + 1),
+        Some(b'#') => {
+            let end = memchr::memchr(b'\n', &s[i..]).map_or(s.len(), |k| i + k);
+            let comment = &s[i..end];
+            (comment.is_ascii() && !continues(comment)).then_some((end + 1).min(s.len()))
+        }
+        Some(_) => None,
+    }
+}
+
+/// The fast path's numbers, read from the text after a keyword: up to `N` finite `f32`s
+/// separated by blanks, up to the end of the line (a comment may follow), exactly as
+/// `str::parse::<f32>` reads them. Returns them, how many there were, and the bytes used up
+/// to and including the LF; `None` for more than `N`, a word that is not a finite number,
+/// or anything [`statement_end`] refuses.
 ///
 /// The common form, `[-]digits[.digits]` whose digits read as one integer m are at most
 /// 2^24, with at most 10 after the point, is read in the same pass that finds the word:
@@ -217,18 +247,15 @@ const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10
 /// decimal, as a full parser gives (Clinger's fast path). Every other word (exponents,
 /// more digits, a `+`) goes to `fast-float2`, which rounds exactly as well.
 #[inline]
-pub(crate) fn fast_numbers<const N: usize>(s: &[u8]) -> Option<([f32; N], usize)> {
+pub(crate) fn fast_numbers<const N: usize>(s: &[u8]) -> Option<([f32; N], usize, usize)> {
     let mut values = [0.0f32; N];
     let (mut n, mut i) = (0, 0);
     loop {
-        while i < s.len() && is_space(s[i]) {
+        while i < s.len() && is_blank(s[i]) {
             i += 1;
         }
-        if i == s.len() {
-            return Some((values, n));
-        }
-        if s[i] == b'#' {
-            return s[i..].is_ascii().then_some((values, n));
+        if matches!(s.get(i), None | Some(b'\n' | b'#')) {
+            return Some((values, n, statement_end(s, i)?));
         }
         if n == N {
             return None;
@@ -239,8 +266,7 @@ pub(crate) fn fast_numbers<const N: usize>(s: &[u8]) -> Option<([f32; N], usize)
         let (whole, a) = digits(&s[i..]);
         i += a;
         let (mut fraction, mut b) = (0, 0);
-        let point = s.get(i) == Some(&b'.');
-        if point {
+        if s.get(i) == Some(&b'.') {
             (fraction, b) = digits(&s[i + 1..]);
             i += 1 + b;
         }
@@ -428,7 +454,7 @@ mod tests {
                 }
                 w.push(char::from(b'0' + (next() % 10) as u8));
             }
-            let (x, n) = fast_numbers::<1>(w.as_bytes()).unwrap();
+            let (x, n, _) = fast_numbers::<1>(w.as_bytes()).unwrap();
             assert_eq!((n, x[0].to_bits()), (1, w.parse::<f32>().unwrap().to_bits()), "{w}");
             checked += 1;
         }
@@ -444,10 +470,14 @@ mod tests {
             assert_eq!(one(w), None, "{w}");
         }
         assert_eq!(one(""), Some((0, 0)));
-        let three = fast_numbers::<3>(b" 1 -2.5\t3e1 # note").unwrap();
-        assert_eq!(three, ([1.0, -2.5, 30.0], 3));
+        // Up to the end of the line, comment included; the next line is not read.
+        let text = b" 1 -2.5\t3e1 # note\nv 4 5 6\n";
+        assert_eq!(fast_numbers::<3>(text), Some(([1.0, -2.5, 30.0], 3, 19)));
+        assert_eq!(fast_numbers::<3>(b"1 2\r\n"), Some(([1.0, 2.0, 0.0], 2, 5)));
         assert_eq!(fast_numbers::<2>(b"1 2 3"), None);
         assert_eq!(fast_numbers::<3>("1 2 # caf\u{e9}".as_bytes()), None);
+        assert_eq!(fast_numbers::<3>(b"1 2 # continued \\\n3\n"), None);
+        assert_eq!(fast_numbers::<3>(b"1 2 \\\n3\n"), None);
     }
 
     #[test]
