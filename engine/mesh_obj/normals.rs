@@ -119,14 +119,19 @@ pub(crate) fn corner_normals(raw: &RawObj, faces: &FaceNormals, crease_angle_deg
     let constant = raw.faces.runs.first().map_or(SMOOTH_DEFAULT, |r| r.1.smoothing);
     let smoothing = |f: usize| if single { constant } else { per_face[f] };
 
-    let cos_crease = f64::from(crease_angle_degrees.clamp(0.0, 180.0)).to_radians().cos();
+    let crease = f64::from(crease_angle_degrees.clamp(0.0, 180.0)).to_radians();
+    let cos_crease = crease.cos();
+    // For the cone test below: half the crease angle, less a margin far above rounding.
+    let half_crease = crease / 2.0 - 1e-6;
+    let cos_half_crease = half_crease.cos();
     // The faces around the current position: (face, Newell vector, unit normal, group).
     let mut around: Vec<(usize, DVec3, DVec3, u32)> = Vec::new();
     // Normals computed at the current position (bits, table index): corners with the same
     // result share one, so the GPU vertex count does not grow needlessly.
     let mut made: Vec<([u32; 3], u32)> = Vec::new();
-    // Face sums already computed at the current position: (faces taking part, unit sum).
-    let mut shared: Vec<(u64, DVec3)> = Vec::new();
+    // Normals already found at the current position by the set of faces summed: (faces
+    // taking part, table index).
+    let mut shared: Vec<(u64, u32)> = Vec::new();
     for p in 0..np {
         let here = &at[start[p] as usize..start[p + 1] as usize];
         if !here.iter().any(|&c| needs(raw, ids[c as usize])) {
@@ -142,6 +147,17 @@ pub(crate) fn corner_normals(raw: &RawObj, faces: &FaceNormals, crease_angle_deg
         }
         made.clear();
         shared.clear();
+        // Where no `s` is given, a corner sums the faces within the crease angle of its own
+        // face: k corners times k faces, k² dot products per position. But if every face
+        // here lies within half the crease angle of their mean direction, every two of them
+        // lie within the crease angle of each other (angles add up at most), so every
+        // corner sums all of them: the test is done once, with k dot products. (A face
+        // without area, or one with an `s` group, and the faces are tested one by one.)
+        let cone = half_crease > 0.0 && around.iter().all(|a| a.3 == SMOOTH_DEFAULT && a.2 != DVec3::ZERO) && {
+            let mean = around.iter().fold(DVec3::ZERO, |m, a| m + a.2).normalize_or_zero();
+            mean != DVec3::ZERO && around.iter().all(|a| a.2.dot(mean) >= cos_half_crease)
+        };
+        let everything = if around.len() < 64 { (1u64 << around.len()) - 1 } else { 0 };
         for &c in here {
             if !needs(raw, ids[c as usize]) {
                 continue;
@@ -152,43 +168,50 @@ pub(crate) fn corner_normals(raw: &RawObj, faces: &FaceNormals, crease_angle_deg
                 // The same group, and within the crease angle where no `s` was given.
                 other == group && (group != SMOOTH_DEFAULT || own == DVec3::ZERO || own.dot(unit) >= cos_crease - 1e-9)
             };
-            let n = if group == 0 {
-                own
-            } else if around.len() >= 64 {
-                let mut sum = DVec3::ZERO;
-                for &(_, newell, unit, other) in &around {
-                    if within(unit, other) {
-                        sum += newell;
-                    }
+            // Up to 63 faces, on a smooth surface every corner here sums the same faces in
+            // the same order, so the sum, its two normalisations (square roots and
+            // divisions) and the search for an equal normal are done once per position:
+            // `shared` keeps the result by the set of faces taking part. A sum of no length
+            // falls back to the corner's own face, so it is not shared.
+            let mask = (group != 0 && around.len() < 64).then(|| {
+                if cone && group == SMOOTH_DEFAULT {
+                    return everything;
                 }
-                sum.normalize_or(own)
-            } else {
-                // On a smooth surface every corner here sums the same faces in the same order,
-                // so that sum and its normalisation (a square root and a division) are done
-                // once per position: `shared` keeps them by the set of faces taking part. A
-                // sum of no length falls back to the corner's own face, so it is not shared.
                 let mut mask = 0u64;
                 for (k, &(_, _, unit, other)) in around.iter().enumerate() {
                     if within(unit, other) {
                         mask |= 1 << k;
                     }
                 }
-                match shared.iter().find(|s| s.0 == mask) {
-                    Some(&(_, n)) => n,
-                    None => {
-                        let mut sum = DVec3::ZERO;
-                        for (k, a) in around.iter().enumerate() {
-                            if mask & (1 << k) != 0 {
-                                sum += a.1;
-                            }
+                mask
+            });
+            if let Some(&(_, id)) = mask.and_then(|m| shared.iter().find(|s| s.0 == m)) {
+                ids[c as usize] = id;
+                continue;
+            }
+            let (n, share) = match mask {
+                _ if group == 0 => (own, false),
+                None => {
+                    let mut sum = DVec3::ZERO;
+                    for &(_, newell, unit, other) in &around {
+                        if within(unit, other) {
+                            sum += newell;
                         }
-                        let n = sum.normalize_or_zero();
-                        if n == DVec3::ZERO {
-                            own
-                        } else {
-                            shared.push((mask, n));
-                            n
+                    }
+                    (sum.normalize_or(own), false)
+                }
+                Some(mask) => {
+                    let mut sum = DVec3::ZERO;
+                    for (k, a) in around.iter().enumerate() {
+                        if mask & (1 << k) != 0 {
+                            sum += a.1;
                         }
+                    }
+                    let n = sum.normalize_or_zero();
+                    if n == DVec3::ZERO {
+                        (own, false)
+                    } else {
+                        (n, true)
                     }
                 }
             };
@@ -204,6 +227,11 @@ pub(crate) fn corner_normals(raw: &RawObj, faces: &FaceNormals, crease_angle_deg
                     table.len() as u32 - 1
                 }
             };
+            if share {
+                if let Some(mask) = mask {
+                    shared.push((mask, id));
+                }
+            }
             ids[c as usize] = id;
         }
     }
