@@ -22,10 +22,11 @@
 //! measured) by three loaders, taking turns: `MeshObjFile::from_bytes` serial, the same with
 //! `ObjOptions::threads` (parallel parsing), and bare `tobj::load_obj_buf` with
 //! `GPU_LOAD_OPTIONS` (`single_index` + `triangulate`), which neither validates nor computes
-//! normals. It prints the median times as MB/s and triangles/s, the ratio to tobj, parvo's
-//! time split by step, and the peak resident memory of each loader, measured in a child
-//! process that loads the file from disk and reads its own peak (`VmHWM` in
-//! `/proc/self/status`): this program runs itself with a hidden flag for that.
+//! normals. It prints the best time of the runs (the one least disturbed by other work on the
+//! machine; the CSV has the median too) as MB/s and triangles/s, the ratio to tobj, parvo's
+//! time split by step (of its best run), and the peak resident memory of each loader,
+//! measured in a child process that loads the file from disk and reads its own peak
+//! (`VmHWM` in `/proc/self/status`): this program runs itself with a hidden flag for that.
 //!
 //! `--file PATH` adds files written by other people (for example the Stanford bunny from
 //! Debian's `glmark2-data`, `/usr/share/glmark2/models/bunny.obj`, which is also used when
@@ -123,7 +124,7 @@ struct Args {
     /// More OBJ files to measure, as they are (real files written by other people).
     #[arg(long, value_name = "PATH")]
     file: Vec<PathBuf>,
-    /// Timed loads per loader and file; the median is reported.
+    /// Timed loads per loader and file; the best is reported (and the median in the CSV).
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
     runs: u32,
     /// Threads for the parallel loader (default: the cores of this machine, at least 2).
@@ -506,9 +507,11 @@ struct FileResult {
     label: String,
     bytes: usize,
     triangles: usize,
-    /// Median milliseconds per loader, in `Loader::ALL` order.
+    /// Best milliseconds per loader, in `Loader::ALL` order.
     ms: [f64; 3],
-    /// Median milliseconds per step of the serial loader.
+    /// Median milliseconds per loader.
+    median_ms: [f64; 3],
+    /// Milliseconds per step of the serial loader's best run.
     steps: Vec<(&'static str, f64)>,
     /// (peak before loading, peak, GPU bytes) per loader, if measured.
     memory: Option<[(u64, u64, u64); 3]>,
@@ -538,11 +541,8 @@ fn measure(label: &str, path: &Path, args: &Args, threads: usize) -> Result<File
             triangles[0], triangles[1]
         ));
     }
-    let step_medians = steps[0]
-        .iter()
-        .enumerate()
-        .map(|(k, (name, _))| (*name, median(steps.iter().map(|s| s[k].1).collect())))
-        .collect();
+    let best_run = (0..runs).min_by(|&a, &b| times[0][a].total_cmp(&times[0][b])).unwrap_or(0);
+    let best_steps = steps.swap_remove(best_run);
     let memory = if args.no_memory {
         None
     } else {
@@ -557,8 +557,9 @@ fn measure(label: &str, path: &Path, args: &Args, threads: usize) -> Result<File
         label: label.to_string(),
         bytes: bytes.len(),
         triangles: triangles[0],
-        ms: [0, 1, 2].map(|i| median(times[i].clone())),
-        steps: step_medians,
+        ms: [0, 1, 2].map(|i| times[i].iter().copied().fold(f64::INFINITY, f64::min)),
+        median_ms: [0, 1, 2].map(|i| median(times[i].clone())),
+        steps: best_steps,
         memory,
     })
 }
@@ -570,7 +571,7 @@ fn mb(bytes: u64) -> f64 {
 /// The three Markdown tables: speed, memory, parvo's steps.
 fn tables(results: &[FileResult], threads: usize, runs: u32) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "Throughput, median of {runs} loads from memory (MB/s of file; M triangles/s):\n");
+    let _ = writeln!(s, "Throughput, best of {runs} loads from memory (MB/s of file; M triangles/s):\n");
     let _ = writeln!(
         s,
         "| file | MB | triangles | MeshObjFile | MeshObjFile, {threads} threads | tobj | MeshObjFile / tobj | parallel speed-up |"
@@ -593,7 +594,10 @@ fn tables(results: &[FileResult], threads: usize, runs: u32) -> String {
         );
     }
     if results.iter().any(|r| r.memory.is_some()) {
-        let _ = writeln!(s, "\nPeak resident memory of a process that loads the file from disk (MB):\n");
+        let _ = writeln!(
+            s,
+            "\nPeak resident memory of a process that loads the file from disk, MB (in brackets: less the process before loading):\n"
+        );
         let _ = writeln!(
             s,
             "| file | file MB | GPU vertex + index MB | goal: file + 3 × GPU | MeshObjFile | MeshObjFile, {threads} threads | tobj | process before loading |"
@@ -602,21 +606,25 @@ fn tables(results: &[FileResult], threads: usize, runs: u32) -> String {
         for r in results {
             let Some(m) = r.memory else { continue };
             let gpu = m[0].2;
+            // The peak, and in brackets what loading added to the process.
+            let cell = |(before, peak, _): (u64, u64, u64)| {
+                format!("{:.1} ({:.1})", mb(peak), mb(peak.saturating_sub(before)))
+            };
             let _ = writeln!(
                 s,
-                "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} |",
+                "| {} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {:.1} |",
                 r.label,
                 mb(r.bytes as u64),
                 mb(gpu),
                 mb(r.bytes as u64 + 3 * gpu),
-                mb(m[0].1),
-                mb(m[1].1),
-                mb(m[2].1),
+                cell(m[0]),
+                cell(m[1]),
+                cell(m[2]),
                 mb(m[0].0)
             );
         }
     }
-    let _ = writeln!(s, "\nMeshObjFile (serial): where the time goes, median ms per step:\n");
+    let _ = writeln!(s, "\nMeshObjFile (serial): where the time goes, ms per step of the best run:\n");
     let names: Vec<&str> = results.first().map(|r| r.steps.iter().map(|x| x.0).collect()).unwrap_or_default();
     let _ = writeln!(s, "| file | {} | total |", names.join(" | "));
     let _ = writeln!(s, "| --- |{}", " ---: |".repeat(names.len() + 1));
@@ -628,25 +636,28 @@ fn tables(results: &[FileResult], threads: usize, runs: u32) -> String {
 }
 
 fn csv(results: &[FileResult], threads: usize) -> String {
-    let mut s = String::from("file,bytes,triangles,loader,threads,median_ms,mb_per_s,mtriangles_per_s,peak_rss_bytes,rss_before_bytes,gpu_bytes\n");
+    let mut s = String::from(
+        "file,bytes,triangles,loader,threads,best_ms,median_ms,mb_per_s,mtriangles_per_s,peak_rss_bytes,rss_before_bytes,gpu_bytes\n",
+    );
     for r in results {
         for (i, loader) in Loader::ALL.into_iter().enumerate() {
             let t = if loader == Loader::Parallel { threads } else { 1 };
             let (before, peak, gpu) = r.memory.map_or((0, 0, 0), |m| m[i]);
             let _ = writeln!(
                 s,
-                "{},{},{},{},{t},{:.2},{:.1},{:.3},{peak},{before},{gpu}",
+                "{},{},{},{},{t},{:.2},{:.2},{:.1},{:.3},{peak},{before},{gpu}",
                 r.label,
                 r.bytes,
                 r.triangles,
                 loader.name(),
                 r.ms[i],
+                r.median_ms[i],
                 r.bytes as f64 / 1e6 / (r.ms[i] / 1e3),
                 r.triangles as f64 / 1e3 / r.ms[i]
             );
         }
         for (name, ms) in &r.steps {
-            let _ = writeln!(s, "{},{},{},step:{name},1,{ms:.2},,,,,", r.label, r.bytes, r.triangles);
+            let _ = writeln!(s, "{},{},{},step:{name},1,{ms:.2},,,,,,", r.label, r.bytes, r.triangles);
         }
     }
     s
