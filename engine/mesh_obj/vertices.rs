@@ -218,8 +218,16 @@ pub(crate) fn build(
         // first[p]: the newest vertex at position p; next[k]: the one made before vertex k
         // at the same position; key[k]: vertex k's (uv, normal).
         let mut first = vec![MISSING; raw.positions.len()];
-        let mut next: Vec<u32> = Vec::with_capacity(raw.positions.len());
-        let mut key: Vec<(u32, u32)> = Vec::with_capacity(raw.positions.len());
+        // At most one vertex per corner: reserved, not written, so the lists never grow by
+        // copying (memory reserved but not written is address space, not RAM).
+        let most = raw.corners.len();
+        let mut next: Vec<u32> = Vec::with_capacity(most);
+        let mut key: Vec<(u32, u32)> = Vec::with_capacity(most);
+        positions.reserve(most);
+        vertex_normals.reserve(most);
+        if has_uvs {
+            uvs.reserve(most);
+        }
         for (c, id) in vertex_of_corner.iter_mut().enumerate() {
             let v = raw.corners.v[c] as usize;
             let t = if has_uvs { vt[c] } else { MISSING };
