@@ -263,7 +263,12 @@ pub(crate) fn fast_numbers<const N: usize>(s: &[u8]) -> Option<([f32; N], usize,
         let start = i;
         let negative = s[i] == b'-';
         i += usize::from(negative);
-        let (whole, a) = digits(&s[i..]);
+        // The whole part is one or two digits in most files: read those directly.
+        let (whole, a) = match (s.get(i).map(|b| b.wrapping_sub(b'0')), s.get(i + 1).map(|b| b.wrapping_sub(b'0'))) {
+            (Some(d), Some(e)) if d <= 9 && e > 9 => (u64::from(d), 1),
+            (Some(d), None) if d <= 9 => (u64::from(d), 1),
+            _ => digits(&s[i..]),
+        };
         i += a;
         let (mut fraction, mut b) = (0, 0);
         if s.get(i) == Some(&b'.') {
