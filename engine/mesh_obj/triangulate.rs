@@ -120,6 +120,11 @@ impl Triangulator {
             return (newell, Method::Degenerate);
         }
 
+        if n == 4 && clearly_convex_quad(points, newell, len, 1e-12 * size2) {
+            fan(&mut self.triangles);
+            return (newell, Method::ConvexFan);
+        }
+
         // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
         // so the polygon runs counter-clockwise in 2D.
         let normal = newell / len;
@@ -141,6 +146,23 @@ impl Triangulator {
         let method = ear_clip(&self.p2, eps, &mut self.prev, &mut self.next, &mut self.triangles);
         (newell, method)
     }
+}
+
+/// Whether a quad is convex by a wide margin, tested in 3D: the turn at a corner in the
+/// projected plane (the 2D cross product of its two edges, which `is_convex` compares with
+/// `eps`) is exactly `n̂ · (e0 × e1)` for the unit normal n̂, by the Binet–Cauchy identity.
+/// Computed here without the projection, it differs from the projected value by rounding,
+/// some 1e-15 of |e0| |e1|; with a margin of 1e-9 of that, a quad accepted here is one the
+/// projection would accept too, and the fan is the same. Most quads of a modelled mesh are
+/// accepted, which saves the projection (divisions, a basis, eight dot products); the rest
+/// take the full test.
+fn clearly_convex_quad(p: &[DVec3], newell: DVec3, len: f64, eps: f64) -> bool {
+    let e = [p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]];
+    (0..4).all(|i| {
+        let (a, b) = (e[if i == 0 { 3 } else { i - 1 }], e[i]);
+        let margin = 1e-9 * 0.5 * (a.length_squared() + b.length_squared());
+        newell.dot(a.cross(b)) > (eps + margin) * len
+    })
 }
 
 /// Convex and winding once: every turn is a left turn (or straight) and the turns add up
@@ -393,6 +415,56 @@ mod tests {
             }
         }
         assert!(convex > 2000 && not > 2000, "{convex} convex, {not} not");
+    }
+
+    /// The 3D shortcut for quads must only ever accept quads the projected test accepts:
+    /// random quads in random planes, convex, concave, crossed, nearly flat corners,
+    /// nearly degenerate, tiny and huge.
+    #[test]
+    fn the_quad_shortcut_accepts_only_what_the_projection_accepts() {
+        let mut state = 0x1234_5678_9abc_def1u64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (mut accepted, mut convex) = (0, 0);
+        for k in 0..50_000 {
+            let scale = [1e-5, 1.0, 1e5][k % 3];
+            let mut q: Vec<DVec2> = (0..4).map(|_| DVec2::new(unit(), unit())).collect();
+            if k % 4 == 0 {
+                // A square, with its corners jittered by a little or a lot.
+                let j = [1e-13, 1e-7, 1e-2][k % 3];
+                q = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+                    .map(|(x, y)| DVec2::new(x + j * unit(), y + j * unit()))
+                    .to_vec();
+            }
+            let (a, b) = (DVec3::new(unit(), unit(), unit()).normalize(), DVec3::new(unit(), unit(), unit()));
+            let c = a.cross(b).normalize_or(DVec3::Z);
+            let d = c.cross(a);
+            let offset = DVec3::new(unit(), unit(), unit()) * 10.0;
+            let bend = if k % 5 == 0 { 1e-3 } else { 0.0 };
+            let points: Vec<DVec3> =
+                q.iter().map(|p| (a * p.x + d * p.y + c * bend * unit() + offset) * scale).collect();
+            let newell = newell_normal(&points);
+            let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let size2 = (hi - lo).length_squared();
+            let len = newell.length();
+            if !len.is_finite() || len <= 1e-12 * size2 {
+                continue;
+            }
+            let normal = newell / len;
+            let (u, v) = (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+            let p2: Vec<DVec2> =
+                points.iter().map(|p| *p - points[0]).map(|e| DVec2::new(e.dot(u), e.dot(v))).collect();
+            let projected = is_convex(&p2, 1e-12 * size2);
+            let shortcut = clearly_convex_quad(&points, newell, len, 1e-12 * size2);
+            assert!(!shortcut || projected, "{points:?}");
+            accepted += usize::from(shortcut);
+            convex += usize::from(projected);
+        }
+        assert!(accepted > 5000 && accepted > convex * 9 / 10, "{accepted} accepted of {convex} convex");
     }
 
     #[test]
