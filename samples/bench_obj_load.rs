@@ -28,9 +28,11 @@
 //! measured in a child process that loads the file from disk and reads its own peak
 //! (`VmHWM` in `/proc/self/status`): this program runs itself with a hidden flag for that.
 //!
-//! `--file PATH` adds files written by other people (for example the Stanford bunny from
-//! Debian's `glmark2-data`, `/usr/share/glmark2/models/bunny.obj`, which is also used when
-//! it is installed).
+//! `--file PATH` adds files written by other people. Two are used whenever they are
+//! installed: the Stanford bunny from Debian's `glmark2-data`
+//! (`/usr/share/glmark2/models/bunny.obj`, a scan: 34 835 positions, 69 666 triangles, no
+//! normals) and `WusonOBJ.obj` from `assimp-testmodels` (a MilkShape 3D export with
+//! `v/vt/vn` corners, 3 732 triangles).
 //!
 //! Tables go to stdout, progress to stderr; `obj_load.csv` and `obj_load.md` go to `--out`
 //! (default `out/report/`). Run it in release: `make bench`, or
@@ -43,8 +45,10 @@ use std::time::{Duration, Instant};
 
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
 
-/// A real file used when it is installed (Debian 12: `apt-get install glmark2-data`).
-const SYSTEM_FILES: &[&str] = &["/usr/share/glmark2/models/bunny.obj"];
+/// Real files, used where installed: the Stanford bunny (a scan, positions and triangles;
+/// Debian 12 `apt-get install glmark2-data`) and a MilkShape 3D export with `v/vt/vn`
+/// (`apt-get install assimp-testmodels`).
+const SYSTEM_FILES: &[&str] = &["/usr/share/glmark2/models/bunny.obj", "/usr/share/assimp/models/OBJ/WusonOBJ.obj"];
 
 /// The three kinds of generated file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
