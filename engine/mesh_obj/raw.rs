@@ -107,6 +107,7 @@ impl Corners {
     }
 
     /// Appends the corners of the next part of the file.
+    #[cfg(feature = "obj-parallel")]
     pub fn append(&mut self, mut later: Corners) {
         let n = self.v.len();
         for k in 0..3 {
@@ -203,6 +204,7 @@ impl Faces {
 
     /// Appends the faces of the next part of the file, whose corners start at `corner_base`
     /// and whose runs have already been given this file's states.
+    #[cfg(feature = "obj-parallel")]
     pub fn append(&mut self, mut later: Faces, corner_base: usize) {
         let face_base = self.count as u32;
         if !self.start.is_empty() || !later.start.is_empty() {

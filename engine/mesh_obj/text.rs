@@ -53,6 +53,7 @@ impl Warnings {
 
     /// Appends the warnings of the next part of the same file (parallel parsing), exactly
     /// as if they had been pushed and counted here in file order.
+    #[cfg(feature = "obj-parallel")]
     pub fn append(&mut self, later: Warnings) {
         for w in later.list {
             self.push(&w.file, w.line, w.message);
@@ -132,9 +133,12 @@ pub(crate) fn for_each_line<E>(
     Ok(line_no - first_line)
 }
 
-/// The first word of a statement (up to white space), or an empty slice for a blank line
-/// or a comment. Every path that looks at keywords uses this, so they always agree.
+/// The first word of a statement (up to ASCII white space), or an empty slice for a blank
+/// line or a comment: the keyword exactly as the general path finds it (it splits the
+/// decoded line at ASCII white space, and a comment can only start a word). The first pass
+/// of parallel parsing counts the `v`, `vt` and `vn` statements of each piece with it.
 #[inline]
+#[cfg_attr(not(feature = "obj-parallel"), allow(dead_code))]
 pub(crate) fn keyword(line: &[u8]) -> &[u8] {
     let start = line.iter().position(|&b| !is_space(b)).unwrap_or(line.len());
     let rest = &line[start..];
