@@ -56,8 +56,9 @@ report: build
 	@set -e; for r in $(REPORTS); do echo "== $$r"; ./target/release/examples/$$r; done
 
 # OBJ loading: MeshObjFile (serial and parallel) against bare tobj on generated scan-like,
-# modelled and awkward files of 100k, 1M and 2M triangles (plus glmark2-data's bunny.obj where
-# installed): speed, time per step, peak memory. Tables to stdout, CSV and Markdown to out/report/.
+# modelled and awkward files of 100k, 1M and 2M triangles, plus the real files of glmark2-data and
+# assimp-testmodels where installed: speed, time per step, peak memory. Tables to stdout, CSV and
+# Markdown to out/report/.
 # Takes a few minutes; not part of `make test`.
 bench: deps
 	$(CARGO) run --release --example bench_obj_load -- --out out/report
