@@ -14,8 +14,8 @@
 //! meets anything unusual (a byte that is not ASCII, a number it does not read, an index
 //! out of range, a colour after a position) it has changed nothing yet, and the general
 //! path reads the line again from the start: so both paths give the same result, and the
-//! general path alone decides what is an error. `tests/mesh_obj.rs` compares the two on
-//! every test file.
+//! general path alone decides what is an error. A unit test below compares the two on every
+//! test file and asset and on thousands of mutations of them.
 
 use std::collections::HashMap;
 
