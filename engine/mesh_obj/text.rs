@@ -2,11 +2,13 @@
 //! UTF-8 checks, numbers, and the warnings a file collects.
 //!
 //! The scanner works on bytes, not `&str`: most of a large file is digits, and checking
-//! it as UTF-8 first would read every byte twice. Lines are found with `memchr` (a SIMD
-//! search for `\n`), and numbers are parsed straight from the bytes with `fast-float2`,
-//! which rounds exactly as Rust's own `str::parse::<f32>` does (the nearest `f32`), only
-//! faster. Anything unusual on a line (a byte that is not ASCII, a number either parser
-//! rejects) goes to the general path, which decodes the line and names the problem.
+//! it as UTF-8 first would read every byte twice. The fast path reads a line's numbers up to
+//! its LF in one pass ([`fast_numbers`], [`digits`]: eight digits at a time), with
+//! `fast-float2` for the numbers it does not read itself, which rounds exactly as Rust's own
+//! `str::parse::<f32>` does (the nearest `f32`), only faster. The general path and the MTL
+//! reader cut lines with `memchr` (a SIMD search for `\n`, [`for_each_line`]). Anything
+//! unusual on a line (a byte that is not ASCII, a number either parser rejects) goes to the
+//! general path, which decodes the line and names the problem.
 
 use crate::mesh_obj::ObjWarning;
 
