@@ -80,9 +80,13 @@ report: build
 	@mkdir -p out/report
 	@set -e; for r in $(REPORTS); do echo "== $$r"; $(RUN) $$r; done
 
-# OBJ loading speed: MeshObjFile against bare tobj on a generated file of a million triangles.
-bench: build
-	$(RUN) bench_obj_load
+# OBJ loading: MeshObjFile (serial and parallel) against bare tobj on generated scan-like,
+# modelled and awkward files of 100k, 1M and 2M triangles, plus the real files of glmark2-data and
+# assimp-testmodels where installed: speed, time per step, peak memory. Tables to stdout, CSV and
+# Markdown to out/report/.
+# Takes a few minutes; not part of `make test`.
+bench: deps
+	$(CARGO) run --release --example bench_obj_load -- --out out/report
 
 # Every lesson on the first GPU (not lavapipe), validation required, each picture compared
 # with its lavapipe reference by FLIP (samples/gpu_check.rs). Without a GPU it says so, exit 0.

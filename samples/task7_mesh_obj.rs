@@ -73,7 +73,7 @@ const ASSETS: [&str; 3] = ["cube.obj", "sphere.obj", "house.obj"];
 /// Loads a file with `MeshObjFile` (the task's constructor, plus the crease option).
 fn load(path: &Path, crease_angle_degrees: f32) -> Result<MeshObjFile> {
     let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
-    MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees })
+    MeshObjFile::with_options(path, &ObjOptions { material_dir: Some(dir), crease_angle_degrees, ..Default::default() })
 }
 
 /// A JSON string literal.
@@ -420,7 +420,8 @@ mod tests {
         check_screenshot("task7_tiled_quad", &img, t);
         let text =
             std::fs::read_to_string(lesson::asset("tiled_quad.obj")).unwrap().replace("-5", "0").replace(" 5", " 1");
-        let options = ObjOptions { material_dir: Some(lesson::asset("")), crease_angle_degrees: 60.0 };
+        let options =
+            ObjOptions { material_dir: Some(lesson::asset("")), crease_angle_degrees: 60.0, ..Default::default() };
         let once = MeshObjFile::from_bytes(text.as_bytes(), "untiled quad", &options).unwrap();
         let m = flip_mean(&img, &render(&device, &[&once], (320, 320)).unwrap());
         assert!(m > 3.0 * t.mean, "one tile instead of ten scores only {m}");
@@ -448,7 +449,7 @@ mod tests {
             })
             .collect();
         let dir = lesson::asset("");
-        let options = ObjOptions { material_dir: Some(dir), crease_angle_degrees: 60.0 };
+        let options = ObjOptions { material_dir: Some(dir), crease_angle_degrees: 60.0, ..Default::default() };
         let wrong = MeshObjFile::from_bytes(unflipped.as_bytes(), "unflipped cube", &options).unwrap();
         let wrong = render(&device, &[&wrong], (320, 320)).unwrap();
         let m = flip_mean(&img, &wrong);

@@ -97,7 +97,10 @@ fn every_lesson_passes_best_practices_with_the_nvidia_and_amd_checks() {
     for name in &names {
         let bin = dir.join(name);
         let built = std::fs::metadata(&bin).and_then(|m| m.modified()).unwrap_or_else(|_| {
-            panic!("lesson binary {} is missing.\n  fix: cargo build --release --examples (`make test` does it first)", bin.display())
+            panic!(
+                "lesson binary {} is missing.\n  fix: cargo build --release --examples (`make test` does it first)",
+                bin.display()
+            )
         });
         assert!(
             built >= sources,

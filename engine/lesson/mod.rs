@@ -145,9 +145,14 @@ pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
 /// Writes a text file (CSV, Markdown, JSON) the same way as [`save_png`]: folder created,
 /// temporary file, then a rename, so no reader ever sees half a table.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    write_bytes(path, text.as_bytes())
+}
+
+/// Writes any file atomically, as [`write_text`] does (a generated mesh, a table).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     create_parent(path)?;
     let tmp = partial_path(path);
-    std::fs::write(&tmp, text).map_err(|source| {
+    std::fs::write(&tmp, bytes).map_err(|source| {
         let _ = std::fs::remove_file(&tmp);
         Error::Io { action: "cannot write", path: path.into(), source }
     })?;

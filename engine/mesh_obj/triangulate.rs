@@ -77,79 +77,140 @@ fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 /// Fewer than three corners give no triangles. The triangles always use corner numbers of
 /// the input, so attributes (UVs, normals) follow without interpolation.
 pub fn triangulate(points: &[DVec3]) -> Triangulation {
-    let n = points.len();
-    let newell = newell_normal(points);
-    let mut out =
-        Triangulation { triangles: Vec::with_capacity(n.saturating_sub(2)), newell, method: Method::Triangle };
-    if n < 3 {
-        return out;
-    }
-    if n == 3 {
-        out.triangles.push([0, 1, 2]);
-        return out;
-    }
-    let fan = |out: &mut Triangulation, method| {
-        out.triangles.clear();
-        out.triangles.extend((1..n - 1).map(|i| [0, i as u32, i as u32 + 1]));
-        out.method = method;
-    };
+    let mut t = Triangulator::default();
+    let (newell, method) = t.run(points);
+    Triangulation { triangles: t.triangles, newell, method }
+}
 
-    // Scale for the tolerances: the square of the polygon's size.
-    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let size2 = (hi - lo).length_squared();
-    let len = newell.length();
-    if !len.is_finite() || len <= 1e-12 * size2 {
-        fan(&mut out, Method::Degenerate);
-        return out;
-    }
+/// [`triangulate`] with its working memory kept between polygons, so a file of a million
+/// quads allocates nothing per face. The triangles of the last polygon are in
+/// `triangles`.
+#[derive(Debug, Default)]
+pub(crate) struct Triangulator {
+    pub triangles: Vec<[u32; 3]>,
+    p2: Vec<DVec2>,
+    prev: Vec<usize>,
+    next: Vec<usize>,
+}
 
-    // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
-    // so the polygon runs counter-clockwise in 2D.
-    let normal = newell / len;
-    let u = normal.any_orthonormal_vector();
-    let v = normal.cross(u);
-    let p2: Vec<DVec2> = points.iter().map(|p| *p - points[0]).map(|d| DVec2::new(d.dot(u), d.dot(v))).collect();
-    let eps = 1e-12 * size2;
+impl Triangulator {
+    /// Triangulates `points` into `self.triangles`; returns the Newell normal and the method.
+    pub fn run(&mut self, points: &[DVec3]) -> (DVec3, Method) {
+        let n = points.len();
+        let newell = newell_normal(points);
+        self.triangles.clear();
+        if n < 3 {
+            return (newell, Method::Triangle);
+        }
+        if n == 3 {
+            self.triangles.push([0, 1, 2]);
+            return (newell, Method::Triangle);
+        }
+        let fan = |t: &mut Vec<[u32; 3]>| {
+            t.clear();
+            t.extend((1..n - 1).map(|i| [0, i as u32, i as u32 + 1]));
+        };
 
-    if is_convex(&p2, eps) {
-        fan(&mut out, Method::ConvexFan);
-        return out;
+        // Scale for the tolerances: the square of the polygon's size.
+        let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let size2 = (hi - lo).length_squared();
+        let len = newell.length();
+        if !len.is_finite() || len <= 1e-12 * size2 {
+            fan(&mut self.triangles);
+            return (newell, Method::Degenerate);
+        }
+
+        if n == 4 && clearly_convex_quad(points, newell, len, 1e-12 * size2) {
+            fan(&mut self.triangles);
+            return (newell, Method::ConvexFan);
+        }
+
+        // Project onto the best-fit plane with a basis (u, v) where u × v is the unit normal,
+        // so the polygon runs counter-clockwise in 2D.
+        let normal = newell / len;
+        let u = normal.any_orthonormal_vector();
+        let v = normal.cross(u);
+        self.p2.clear();
+        self.p2.extend(points.iter().map(|p| *p - points[0]).map(|d| DVec2::new(d.dot(u), d.dot(v))));
+        let eps = 1e-12 * size2;
+
+        if is_convex(&self.p2, eps) {
+            fan(&mut self.triangles);
+            return (newell, Method::ConvexFan);
+        }
+        if n > MAX_CONCAVE_CORNERS {
+            // Callers check this limit first and report it; a fan keeps this function total.
+            fan(&mut self.triangles);
+            return (newell, Method::SelfIntersecting);
+        }
+        let method = ear_clip(&self.p2, eps, &mut self.prev, &mut self.next, &mut self.triangles);
+        (newell, method)
     }
-    if n > MAX_CONCAVE_CORNERS {
-        // Callers check this limit first and report it; a fan keeps this function total.
-        fan(&mut out, Method::SelfIntersecting);
-        return out;
-    }
-    out.method = Method::EarClipping;
-    ear_clip(&p2, eps, &mut out);
-    out
+}
+
+/// Whether a quad is convex by a wide margin, tested in 3D: the turn at a corner in the
+/// projected plane (the 2D cross product of its two edges, which `is_convex` compares with
+/// `eps`) is exactly `n̂ · (e0 × e1)` for the unit normal n̂, by the Binet–Cauchy identity.
+/// Computed here without the projection, it differs from the projected value by rounding,
+/// some 1e-15 of |e0| |e1|; with a margin of 1e-9 of that, a quad accepted here is one the
+/// projection would accept too, and the fan is the same. Most quads of a modelled mesh are
+/// accepted, which saves the projection (divisions, a basis, eight dot products); the rest
+/// take the full test.
+fn clearly_convex_quad(p: &[DVec3], newell: DVec3, len: f64, eps: f64) -> bool {
+    let e = [p[1] - p[0], p[2] - p[1], p[3] - p[2], p[0] - p[3]];
+    (0..4).all(|i| {
+        let (a, b) = (e[if i == 0 { 3 } else { i - 1 }], e[i]);
+        let margin = 1e-9 * 0.5 * (a.length_squared() + b.length_squared());
+        newell.dot(a.cross(b)) > (eps + margin) * len
+    })
 }
 
 /// Convex and winding once: every turn is a left turn (or straight) and the turns add up
 /// to one full circle (a pentagram turns left everywhere but winds twice).
 fn is_convex(p: &[DVec2], eps: f64) -> bool {
     let n = p.len();
-    let mut total_angle = 0.0;
+    // The edges into and out of corner i (no `%`: an integer division per use is slow).
+    let turn = |i: usize| {
+        let a = p[if i == 0 { n - 1 } else { i - 1 }];
+        let c = p[if i + 1 == n { 0 } else { i + 1 }];
+        (p[i] - a, c - p[i])
+    };
+    // Where every turn is clearly to the left (each between 0 and π), the turns add up to
+    // 2π times the number of times the edge direction passes the +x direction, which is
+    // when an edge pointing down (y < 0) is followed by one pointing up. So no `atan2` is
+    // needed (one per corner, for nearly every face of a file): only polygons with a
+    // nearly straight corner have their angles added up.
+    let (mut all_left, mut passes) = (true, 0);
     for i in 0..n {
-        let a = p[(i + n - 1) % n];
-        let b = p[i];
-        let c = p[(i + 1) % n];
-        let (e0, e1) = (b - a, c - b);
+        let (e0, e1) = turn(i);
         let cross = e0.perp_dot(e1);
         if cross < -eps {
             return false;
         }
-        total_angle += cross.atan2(e0.dot(e1));
+        all_left &= cross > eps;
+        passes += usize::from(e0.y < 0.0 && e1.y >= 0.0);
+    }
+    if all_left {
+        return passes == 1;
+    }
+    let mut total_angle = 0.0;
+    for i in 0..n {
+        let (e0, e1) = turn(i);
+        total_angle += e0.perp_dot(e1).atan2(e0.dot(e1));
     }
     (total_angle - std::f64::consts::TAU).abs() < 1e-6
 }
 
-/// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out`.
-fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
+/// Ear clipping on a counter-clockwise 2D polygon; appends `n - 2` triangles to `out` and
+/// says whether the polygon was simple (`EarClipping`) or crossed itself.
+fn ear_clip(p: &[DVec2], eps: f64, prev: &mut Vec<usize>, next: &mut Vec<usize>, out: &mut Vec<[u32; 3]>) -> Method {
     let n = p.len();
+    let mut method = Method::EarClipping;
     // A doubly linked ring of the corners not yet cut off.
-    let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
-    let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+    prev.clear();
+    prev.extend((0..n).map(|i| (i + n - 1) % n));
+    next.clear();
+    next.extend((0..n).map(|i| (i + 1) % n));
     let mut remaining = n;
     let mut start = 0;
     while remaining > 3 {
@@ -164,7 +225,7 @@ fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
                 if best_convex.is_none_or(|(_, t)| turn > t) {
                     best_convex = Some((i, turn));
                 }
-                if !any_corner_inside(p, &next, c, a, [a, i, c], eps) {
+                if !any_corner_inside(p, next, c, a, [a, i, c], eps) {
                     ear = Some(i);
                     break;
                 }
@@ -180,23 +241,24 @@ fn ear_clip(p: &[DVec2], eps: f64, out: &mut Triangulation) {
             (Some(e), _, _) => e,
             (None, Some(c), _) => c,
             (None, None, Some((b, _))) => {
-                out.method = Method::SelfIntersecting;
+                method = Method::SelfIntersecting;
                 b
             }
             (None, None, None) => {
-                out.method = Method::SelfIntersecting;
+                method = Method::SelfIntersecting;
                 i
             }
         };
         let (a, c) = (prev[chosen], next[chosen]);
-        out.triangles.push([a as u32, chosen as u32, c as u32]);
+        out.push([a as u32, chosen as u32, c as u32]);
         next[a] = c;
         prev[c] = a;
         remaining -= 1;
         start = c;
     }
     let a = start;
-    out.triangles.push([prev[a] as u32, a as u32, next[a] as u32]);
+    out.push([prev[a] as u32, a as u32, next[a] as u32]);
+    method
 }
 
 /// Whether a remaining corner other than the ear's own lies inside or on the triangle
@@ -291,6 +353,118 @@ mod tests {
         let t = triangulate(&line);
         assert_eq!(t.method, Method::Degenerate);
         assert_eq!(t.triangles.len(), 2);
+    }
+
+    /// The convexity test without angles must decide as the one that adds up `atan2` turns
+    /// (the test before issue 12), on random polygons of every kind: convex, star-shaped,
+    /// winding twice, with straight corners, with repeated corners, tiny and huge.
+    #[test]
+    fn convexity_without_angles_decides_as_with_angles() {
+        fn by_angles(p: &[DVec2], eps: f64) -> bool {
+            let n = p.len();
+            let mut total = 0.0;
+            for i in 0..n {
+                let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+                let (e0, e1) = (b - a, c - b);
+                let cross = e0.perp_dot(e1);
+                if cross < -eps {
+                    return false;
+                }
+                total += cross.atan2(e0.dot(e1));
+            }
+            (total - std::f64::consts::TAU).abs() < 1e-6
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut convex, mut not) = (0, 0);
+        for k in 0..20_000 {
+            let n = 4 + k % 9;
+            let scale = [1e-6, 1.0, 1e6][k % 3];
+            let winding = if k % 7 == 0 { 2.0 } else { 1.0 };
+            let mut angles: Vec<f64> = (0..n).map(|_| unit() * std::f64::consts::TAU * winding).collect();
+            if k % 5 != 0 {
+                angles.sort_by(f64::total_cmp);
+            }
+            let mut p: Vec<DVec2> = angles
+                .iter()
+                .map(|a| {
+                    let r = if k % 4 == 1 { 0.5 + unit() } else { 1.0 };
+                    DVec2::new(a.cos(), a.sin()) * r * scale
+                })
+                .collect();
+            if k % 11 == 0 {
+                // A straight corner: the midpoint of the next edge.
+                let m = (p[1] + p[2]) * 0.5;
+                p.insert(2, m);
+            }
+            if k % 13 == 0 {
+                p.insert(1, p[0]);
+            }
+            let eps = 1e-12 * scale * scale;
+            let expected = by_angles(&p, eps);
+            assert_eq!(is_convex(&p, eps), expected, "{p:?}");
+            if expected {
+                convex += 1;
+            } else {
+                not += 1;
+            }
+        }
+        assert!(convex > 2000 && not > 2000, "{convex} convex, {not} not");
+    }
+
+    /// The 3D shortcut for quads must only ever accept quads the projected test accepts:
+    /// random quads in random planes, convex, concave, crossed, nearly flat corners,
+    /// nearly degenerate, tiny and huge.
+    #[test]
+    fn the_quad_shortcut_accepts_only_what_the_projection_accepts() {
+        let mut state = 0x1234_5678_9abc_def1u64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (mut accepted, mut convex) = (0, 0);
+        for k in 0..50_000 {
+            let scale = [1e-5, 1.0, 1e5][k % 3];
+            let mut q: Vec<DVec2> = (0..4).map(|_| DVec2::new(unit(), unit())).collect();
+            if k % 4 == 0 {
+                // A square, with its corners jittered by a little or a lot.
+                let j = [1e-13, 1e-7, 1e-2][k % 3];
+                q = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+                    .map(|(x, y)| DVec2::new(x + j * unit(), y + j * unit()))
+                    .to_vec();
+            }
+            let (a, b) = (DVec3::new(unit(), unit(), unit()).normalize(), DVec3::new(unit(), unit(), unit()));
+            let c = a.cross(b).normalize_or(DVec3::Z);
+            let d = c.cross(a);
+            let offset = DVec3::new(unit(), unit(), unit()) * 10.0;
+            let bend = if k % 5 == 0 { 1e-3 } else { 0.0 };
+            let points: Vec<DVec3> =
+                q.iter().map(|p| (a * p.x + d * p.y + c * bend * unit() + offset) * scale).collect();
+            let newell = newell_normal(&points);
+            let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let size2 = (hi - lo).length_squared();
+            let len = newell.length();
+            if !len.is_finite() || len <= 1e-12 * size2 {
+                continue;
+            }
+            let normal = newell / len;
+            let (u, v) = (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+            let p2: Vec<DVec2> =
+                points.iter().map(|p| *p - points[0]).map(|e| DVec2::new(e.dot(u), e.dot(v))).collect();
+            let projected = is_convex(&p2, 1e-12 * size2);
+            let shortcut = clearly_convex_quad(&points, newell, len, 1e-12 * size2);
+            assert!(!shortcut || projected, "{points:?}");
+            accepted += usize::from(shortcut);
+            convex += usize::from(projected);
+        }
+        assert!(accepted > 5000 && accepted > convex * 9 / 10, "{accepted} accepted of {convex} convex");
     }
 
     #[test]
