@@ -113,6 +113,14 @@ pub enum Error {
         message: String,
     },
 
+    /// `--window` was asked for, but there is no display to open a window on.
+    #[error(
+        "--window needs a display, and {0}.\n  fix: run it in a desktop session, or on a virtual X server: \
+         `xvfb-run -a -s '-screen 0 1280x1024x24' cargo run --release --example 06_mipmaps -- --window` \
+         (xvfb-run comes with `sudo apt-get install xvfb`, or `make deps`); without --window the lesson writes PNGs"
+    )]
+    NoDisplay(String),
+
     /// The validation layer reported errors or warnings during a run.
     #[error("{errors} Vulkan validation error(s) and {warnings} warning(s) were reported (see the messages above)")]
     Validation {

@@ -18,10 +18,13 @@ pub mod geometry;
 pub mod lesson;
 pub mod measure;
 pub mod mesh_obj;
+pub mod scene;
 pub mod scenes;
 pub mod shading;
 pub mod texture;
 pub mod vulkan;
+#[cfg(feature = "window")]
+pub mod window;
 
 pub use ash::vk;
 pub use error::{Error, Result};

@@ -1,7 +1,9 @@
-//! Geometry on the CPU: cameras, the UV sphere, the icosphere and projected texture
-//! coordinates.
+//! Geometry on the CPU: cameras and the orbit and pan/zoom controls that move them, the UV
+//! sphere, the icosphere and projected texture coordinates.
 
 pub mod camera;
 pub mod icosphere;
+pub mod orbit;
+pub mod pan_zoom;
 pub mod sphere;
 pub mod uv_projection;

@@ -36,6 +36,7 @@ impl Buffer {
         let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: plain creation on our device; destroyed in Drop (or below on failure).
         let raw = unsafe { device.raw.create_buffer(&info, None) }.vk(format!("vkCreateBuffer({name})"))?;
+        device.note_created(1);
         device.set_name(raw, name);
         // SAFETY: `raw` is a live buffer of this device.
         let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
@@ -47,7 +48,10 @@ impl Buffer {
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         });
         let allocation = match allocation {
-            Ok(a) => a,
+            Ok(a) => {
+                device.note_allocation();
+                a
+            }
             Err(source) => {
                 // SAFETY: the buffer was never used.
                 unsafe { device.raw.destroy_buffer(raw, None) };

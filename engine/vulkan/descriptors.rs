@@ -92,6 +92,7 @@ impl DescriptorSet {
         // SAFETY: plain creation; destroyed in Drop.
         let layout = unsafe { device.raw.create_descriptor_set_layout(&info, None) }
             .vk(format!("vkCreateDescriptorSetLayout({name})"))?;
+        device.note_created(1);
         device.set_name(layout, name);
         // The pool holds exactly this one set.
         let sizes: Vec<vk::DescriptorPoolSize> =
@@ -108,11 +109,13 @@ impl DescriptorSet {
         // SAFETY: plain creation; destroyed in Drop.
         out.pool = unsafe { device.raw.create_descriptor_pool(&pool_info, None) }
             .vk(format!("vkCreateDescriptorPool({name})"))?;
+        device.note_created(1);
         let layouts = [layout];
         let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(out.pool).set_layouts(&layouts);
         // SAFETY: the pool was sized for exactly this layout.
         out.set =
             unsafe { device.raw.allocate_descriptor_sets(&alloc) }.vk(format!("vkAllocateDescriptorSets({name})"))?[0];
+        device.note_created(1);
         device.set_name(out.set, name);
 
         let image_infos: Vec<[vk::DescriptorImageInfo; 1]> = bindings

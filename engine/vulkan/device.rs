@@ -4,8 +4,9 @@
 //! Every other engine object holds an `Arc<Device>`, so the device is destroyed last, after
 //! every buffer, image and pipeline made from it.
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
@@ -46,9 +47,45 @@ pub struct Device {
     /// Whether `samplerMirrorClampToEdge` (Vulkan 1.2) is enabled, which
     /// `SamplerAddressMode::MIRROR_CLAMP_TO_EDGE` needs.
     pub mirror_clamp_supported: bool,
+    /// Whether `VK_KHR_swapchain` is enabled (devices made by [`Device::with_presentation`]).
+    pub swapchain_enabled: bool,
     debug_utils: Option<ash::ext::debug_utils::Device>,
     // Dropped by hand in `Drop`, before the device it allocates from.
     allocator: ManuallyDrop<Mutex<Allocator>>,
+    // Counted by every engine wrapper that creates a Vulkan object or allocates memory; see
+    // `creation_counts`. Atomics, so counting needs no `&mut` and no lock.
+    created_objects: AtomicU64,
+    allocations: AtomicU64,
+}
+
+/// How many Vulkan objects and memory allocations the engine has made on a device so far.
+///
+/// A real-time frame loop should create nothing per frame: every buffer, image, pipeline,
+/// descriptor set, fence and semaphore is made once (or when the window is resized) and reused.
+/// `--window --frames N` prints the difference of two snapshots to show it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CreationCounts {
+    /// `vkCreate*` and `vkAllocate{CommandBuffers,DescriptorSets}` calls made by the engine.
+    pub objects: u64,
+    /// Device-memory allocations requested from gpu-allocator (each buffer or image).
+    pub allocations: u64,
+}
+
+impl std::ops::Sub for CreationCounts {
+    type Output = CreationCounts;
+    fn sub(self, earlier: CreationCounts) -> CreationCounts {
+        CreationCounts {
+            objects: self.objects.saturating_sub(earlier.objects),
+            allocations: self.allocations.saturating_sub(earlier.allocations),
+        }
+    }
+}
+
+/// Whether `physical` offers the device extension `name`.
+fn has_device_extension(instance: &Instance, physical: vk::PhysicalDevice, name: &CStr) -> bool {
+    // SAFETY: plain query on a physical device of this instance.
+    let exts = unsafe { instance.raw.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+    exts.iter().any(|e| e.extension_name_as_c_str().ok() == Some(name))
 }
 
 /// A short description of a physical device for listings and error messages.
@@ -71,7 +108,20 @@ fn describe(props: &vk::PhysicalDeviceProperties) -> String {
 impl Device {
     /// Creates the instance and the device, following `config`.
     pub fn new(config: &DeviceConfig) -> Result<Arc<Self>> {
-        let instance = Arc::new(Instance::new(config.validation.unwrap_or(Validation::Auto))?);
+        Self::create(config, &[], false)
+    }
+
+    /// Like [`Device::new`], for a device that presents to a window: the instance also gets
+    /// `surface_extensions` (`VK_KHR_surface` and the window system's own, as
+    /// `ash_window::enumerate_required_extensions` lists them) and the device
+    /// `VK_KHR_swapchain`. Only devices that offer the swapchain extension are candidates.
+    pub fn with_presentation(config: &DeviceConfig, surface_extensions: &[&CStr]) -> Result<Arc<Self>> {
+        Self::create(config, surface_extensions, true)
+    }
+
+    fn create(config: &DeviceConfig, instance_extensions: &[&CStr], swapchain: bool) -> Result<Arc<Self>> {
+        let validation = config.validation.unwrap_or(Validation::Auto);
+        let instance = Arc::new(Instance::with_extensions(validation, instance_extensions)?);
         // SAFETY: plain query on a live instance.
         let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         let candidates: Vec<(usize, vk::PhysicalDevice, vk::PhysicalDeviceProperties, u32)> = physicals
@@ -84,7 +134,8 @@ impl Device {
                 let families = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
                 let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
                 let family = families.iter().position(|f| f.queue_flags.contains(wanted))?;
-                (props.api_version >= vk::API_VERSION_1_3).then_some((i, pd, props, family as u32))
+                let presents = !swapchain || has_device_extension(&instance, pd, ash::khr::swapchain::NAME);
+                (props.api_version >= vk::API_VERSION_1_3 && presents).then_some((i, pd, props, family as u32))
             })
             .collect();
         let listing = physicals
@@ -98,7 +149,8 @@ impl Device {
             return Err(Error::NoDevice(if physicals.is_empty() {
                 "the Vulkan loader found no device".into()
             } else {
-                format!("none of [{listing}] offers Vulkan 1.3 with a graphics+compute queue")
+                let and_swapchain = if swapchain { " and VK_KHR_swapchain (presentation to a window)" } else { "" };
+                format!("none of [{listing}] offers Vulkan 1.3 with a graphics+compute queue{and_swapchain}")
             }));
         }
 
@@ -150,8 +202,10 @@ impl Device {
         let priorities = [1.0f32];
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let extensions = if swapchain { vec![ash::khr::swapchain::NAME.as_ptr()] } else { Vec::new() };
         let info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
             .enabled_features(&features)
             .push_next(&mut v13)
             .push_next(&mut v12);
@@ -186,9 +240,31 @@ impl Device {
             properties,
             anisotropy_supported,
             mirror_clamp_supported,
+            swapchain_enabled: swapchain,
             debug_utils,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            created_objects: AtomicU64::new(0),
+            allocations: AtomicU64::new(0),
         }))
+    }
+
+    /// Counts `count` Vulkan objects just created (engine wrappers call this at every
+    /// `vkCreate*`; code that creates objects through `device.raw` itself may call it too).
+    pub fn note_created(&self, count: u64) {
+        self.created_objects.fetch_add(count, Ordering::Relaxed);
+    }
+
+    /// Counts one device-memory allocation (engine wrappers call this at every allocation).
+    pub fn note_allocation(&self) {
+        self.allocations.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Objects and allocations made on this device so far (see [`CreationCounts`]).
+    pub fn creation_counts(&self) -> CreationCounts {
+        CreationCounts {
+            objects: self.created_objects.load(Ordering::Relaxed),
+            allocations: self.allocations.load(Ordering::Relaxed),
+        }
     }
 
     /// The device's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
@@ -237,6 +313,7 @@ impl Device {
         // SAFETY: plain creation; destroyed below on every path.
         let pool =
             unsafe { self.raw.create_command_pool(&pool_info, None) }.vk(format!("vkCreateCommandPool({what})"))?;
+        self.note_created(1);
         let result = self.record_and_wait(pool, what, record);
         // SAFETY: `record_and_wait` waited for the GPU (or never submitted), so the buffer is idle.
         unsafe { self.raw.destroy_command_pool(pool, None) };
@@ -256,6 +333,7 @@ impl Device {
         // SAFETY: the pool is ours; the buffer is freed with the pool.
         let cmd =
             unsafe { self.raw.allocate_command_buffers(&alloc) }.vk(format!("vkAllocateCommandBuffers({what})"))?[0];
+        self.note_created(1);
         self.set_name(cmd, what);
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: a fresh command buffer.
@@ -266,6 +344,7 @@ impl Device {
 
         // SAFETY: plain creation; destroyed below.
         let fence = unsafe { self.raw.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
+        self.note_created(1);
         let cmds = [cmd];
         let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
         // SAFETY: the command buffer is fully recorded; the fence is unsignalled.

@@ -142,6 +142,7 @@ impl Image {
             },
             result => Error::Vulkan { call: format!("vkCreateImage({name})"), result },
         })?;
+        device.note_created(1);
         device.set_name(raw, name);
         // SAFETY: `raw` is a live image of this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
@@ -152,7 +153,10 @@ impl Image {
             linear: false,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         }) {
-            Ok(a) => a,
+            Ok(a) => {
+                device.note_allocation();
+                a
+            }
             Err(source) => {
                 // SAFETY: the image was never used.
                 unsafe { device.raw.destroy_image(raw, None) };
@@ -226,6 +230,7 @@ impl Image {
         // SAFETY: the image is live and the range lies inside it.
         let view =
             unsafe { self.device.raw.create_image_view(&info, None) }.vk(format!("vkCreateImageView({name})"))?;
+        self.device.note_created(1);
         self.device.set_name(view, name);
         Ok(view)
     }

@@ -63,6 +63,13 @@ pub struct Instance {
 impl Instance {
     /// Loads Vulkan and creates an instance for Vulkan 1.3.
     pub fn new(validation: Validation) -> Result<Self> {
+        Self::with_extensions(validation, &[])
+    }
+
+    /// Like [`Instance::new`], also enabling the instance extensions `extra` (a window needs
+    /// `VK_KHR_surface` and the one for its window system, e.g. `VK_KHR_xlib_surface`). An
+    /// extension the loader does not offer is an error that names it.
+    pub fn with_extensions(validation: Validation, extra: &[&CStr]) -> Result<Self> {
         // SAFETY: loading the system Vulkan loader runs its initialisers; we trust libvulkan1.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
 
@@ -106,6 +113,20 @@ impl Instance {
         }
         if have_features {
             ext_names.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        for &name in extra {
+            if !has(name) {
+                return Err(Error::Unsupported {
+                    what: format!("the instance extension {}", name.to_string_lossy()),
+                    device: "this Vulkan loader".into(),
+                    fix: "install a Vulkan driver with window-system support (`sudo apt-get install mesa-vulkan-drivers`)"
+                        .into(),
+                });
+            }
+            // SAFETY: every pointer in `ext_names` is a NUL-terminated 'static name.
+            if !ext_names.iter().any(|&p| unsafe { CStr::from_ptr(p) } == name) {
+                ext_names.push(name.as_ptr());
+            }
         }
 
         let counters = Arc::new(ValidationCounters::default());

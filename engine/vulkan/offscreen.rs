@@ -11,6 +11,17 @@ use crate::vulkan::device::Device;
 use crate::vulkan::image::{texel_size, Image, ImageDesc};
 use crate::vulkan::timer::GpuTimer;
 
+/// How [`OffscreenTarget::record_pass`] treats what the target already holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Load {
+    /// Discard it and clear colour to this RGBA value (in the target's encoding: linear for
+    /// an sRGB target) and depth to 1.
+    Clear([f32; 4]),
+    /// Keep the colour an earlier pass of the same command buffer wrote and draw over it
+    /// (no depth attachment).
+    Keep,
+}
+
 /// Colour (and depth) images plus a timer for the pass.
 pub struct OffscreenTarget {
     /// The colour attachment.
@@ -90,79 +101,116 @@ impl OffscreenTarget {
         clear: [f32; 4],
         draw: impl FnOnce(vk::CommandBuffer) -> Result<()>,
     ) -> Result<f64> {
-        let (w, h) = self.size();
-        let dev = &self.device;
-        dev.submit_once(what, |cmd| {
+        self.device.submit_once(what, |cmd| {
             self.timer.start(cmd);
-            // Colour: the previous contents are discarded (UNDEFINED) because we clear. The
-            // source scope covers the last frame's attachment writes and readback copy, so this
-            // frame's writes cannot overtake them (write-after-write, write-after-read).
-            self.color.barrier(
-                cmd,
-                self.color.full_range(),
-                (vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
-                (
-                    vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
-                ),
-                (
-                    vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-                    vk::AccessFlags2::COLOR_ATTACHMENT_WRITE | vk::AccessFlags2::COLOR_ATTACHMENT_READ,
-                ),
-            );
-            if let Some(depth) = &self.depth {
-                // Depth: cleared too; wait for the previous pass's depth tests and writes.
-                let tests =
-                    vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS;
-                let rw =
-                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ;
-                depth.barrier(
-                    cmd,
-                    depth.full_range(),
-                    (vk::ImageLayout::UNDEFINED, vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
-                    (tests, vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE),
-                    (tests, rw),
-                );
-            }
-            let color_att = [vk::RenderingAttachmentInfo::default()
-                .image_view(self.color.view)
-                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::STORE)
-                .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
-            let depth_att = self.depth.as_ref().map(|d| {
-                vk::RenderingAttachmentInfo::default()
-                    .image_view(d.view)
-                    .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-                    .load_op(vk::AttachmentLoadOp::CLEAR)
-                    .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                    .clear_value(vk::ClearValue {
-                        depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 },
-                    })
-            });
-            let area = vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: vk::Extent2D { width: w, height: h } };
-            let mut info = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color_att);
-            if let Some(d) = &depth_att {
-                info = info.depth_attachment(d);
-            }
-            // Vulkan's framebuffer y points down; parvo keeps that (v = 0 is the image's top
-            // row, as in a PNG), so no negative-height viewport trick is needed.
-            let viewport =
-                vk::Viewport { x: 0.0, y: 0.0, width: w as f32, height: h as f32, min_depth: 0.0, max_depth: 1.0 };
-            // SAFETY: `cmd` is recording; the attachments are in the layouts named above.
-            unsafe {
-                dev.raw.cmd_begin_rendering(cmd, &info);
-                dev.raw.cmd_set_viewport(cmd, 0, &[viewport]);
-                dev.raw.cmd_set_scissor(cmd, 0, &[area]);
-            }
-            let drawn = draw(cmd);
-            // SAFETY: rendering began above.
-            unsafe { dev.raw.cmd_end_rendering(cmd) };
-            drawn?;
+            self.record_pass(cmd, Load::Clear(clear), draw)?;
             self.timer.stop(cmd);
             Ok(())
         })?;
         self.timer.millis()
+    }
+
+    /// Records one pass into `cmd` without submitting it: the barriers that make the target an
+    /// attachment, dynamic rendering with a full-size viewport and scissor around `draw`.
+    /// [`OffscreenTarget::render`] is this inside `submit_once`; the window's frame loop
+    /// records it into the frame's own command buffer (`engine/window/`).
+    ///
+    /// [`Load::Clear`] discards the previous contents and clears colour and depth;
+    /// [`Load::Keep`] draws over the colour written by an earlier pass in the same command
+    /// buffer, without depth (a text overlay over the picture).
+    pub fn record_pass(
+        &self,
+        cmd: vk::CommandBuffer,
+        load: Load,
+        draw: impl FnOnce(vk::CommandBuffer) -> Result<()>,
+    ) -> Result<()> {
+        let (w, h) = self.size();
+        let dev = &self.device;
+        let color_write = (vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT, vk::AccessFlags2::COLOR_ATTACHMENT_WRITE);
+        let color_rw = (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE | vk::AccessFlags2::COLOR_ATTACHMENT_READ,
+        );
+        match load {
+            // Colour: the previous contents are discarded (UNDEFINED) because we clear. The
+            // source scope covers the last frame's attachment writes and its readback copy or
+            // blit to a window, so this frame's writes cannot overtake them (write-after-write,
+            // write-after-read).
+            Load::Clear(_) => self.color.barrier(
+                cmd,
+                self.color.full_range(),
+                (vk::ImageLayout::UNDEFINED, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+                (
+                    vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT
+                        | vk::PipelineStageFlags2::COPY
+                        | vk::PipelineStageFlags2::BLIT,
+                    vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+                ),
+                color_rw,
+            ),
+            // Kept: the earlier pass's colour writes must land before this pass reads (blends)
+            // and writes the same pixels; the layout stays.
+            Load::Keep => self.color.barrier(
+                cmd,
+                self.color.full_range(),
+                (vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+                color_write,
+                color_rw,
+            ),
+        }
+        let depth = match load {
+            Load::Clear(_) => self.depth.as_ref(),
+            Load::Keep => None,
+        };
+        if let Some(depth) = depth {
+            // Depth: cleared too; wait for the previous pass's depth tests and writes.
+            let tests = vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS;
+            let rw = vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ;
+            depth.barrier(
+                cmd,
+                depth.full_range(),
+                (vk::ImageLayout::UNDEFINED, vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL),
+                (tests, vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE),
+                (tests, rw),
+            );
+        }
+        let (load_op, clear) = match load {
+            Load::Clear(c) => (vk::AttachmentLoadOp::CLEAR, c),
+            Load::Keep => (vk::AttachmentLoadOp::LOAD, [0.0; 4]),
+        };
+        let color_att = [vk::RenderingAttachmentInfo::default()
+            .image_view(self.color.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(load_op)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
+        let depth_att = depth.map(|d| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(d.view)
+                .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } })
+        });
+        let area = vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: vk::Extent2D { width: w, height: h } };
+        let mut info = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color_att);
+        if let Some(d) = &depth_att {
+            info = info.depth_attachment(d);
+        }
+        // Vulkan's framebuffer y points down; parvo keeps that (v = 0 is the image's top
+        // row, as in a PNG), so no negative-height viewport trick is needed.
+        let viewport =
+            vk::Viewport { x: 0.0, y: 0.0, width: w as f32, height: h as f32, min_depth: 0.0, max_depth: 1.0 };
+        // SAFETY: `cmd` is recording; the attachments are in the layouts named above.
+        unsafe {
+            dev.raw.cmd_begin_rendering(cmd, &info);
+            dev.raw.cmd_set_viewport(cmd, 0, &[viewport]);
+            dev.raw.cmd_set_scissor(cmd, 0, &[area]);
+        }
+        let drawn = draw(cmd);
+        // SAFETY: rendering began above.
+        unsafe { dev.raw.cmd_end_rendering(cmd) };
+        drawn
     }
 
     /// Copies the colour image to host memory: the raw bytes of every texel, row by row.

@@ -14,7 +14,9 @@ use crate::vulkan::device::Device;
 fn shader_module(device: &Device, name: &str, words: &[u32]) -> Result<vk::ShaderModule> {
     let info = vk::ShaderModuleCreateInfo::default().code(words);
     // SAFETY: `words` is SPIR-V compiled by build.rs; the module is destroyed after pipeline creation.
-    unsafe { device.raw.create_shader_module(&info, None) }.vk(format!("vkCreateShaderModule({name})"))
+    let module = unsafe { device.raw.create_shader_module(&info, None) }.vk(format!("vkCreateShaderModule({name})"))?;
+    device.note_created(1);
+    Ok(module)
 }
 
 fn pipeline_layout(
@@ -31,6 +33,7 @@ fn pipeline_layout(
     // SAFETY: plain creation; destroyed by the owning pipeline's Drop.
     let layout =
         unsafe { device.raw.create_pipeline_layout(&info, None) }.vk(format!("vkCreatePipelineLayout({name})"))?;
+    device.note_created(1);
     device.set_name(layout, name);
     Ok(layout)
 }
@@ -60,6 +63,9 @@ pub struct GraphicsDesc<'a> {
     pub topology: vk::PrimitiveTopology,
     /// Which faces to cull (front faces are counter-clockwise).
     pub cull_mode: vk::CullModeFlags,
+    /// Blend the fragment over what the attachment holds by its alpha ("over":
+    /// `src·a + dst·(1 − a)`), as text drawn over a picture needs. Off: the fragment replaces it.
+    pub alpha_blend: bool,
 }
 
 impl<'a> GraphicsDesc<'a> {
@@ -77,6 +83,7 @@ impl<'a> GraphicsDesc<'a> {
             depth_format: None,
             topology: vk::PrimitiveTopology::TRIANGLE_LIST,
             cull_mode: vk::CullModeFlags::NONE,
+            alpha_blend: false,
         }
     }
 }
@@ -133,8 +140,21 @@ impl GraphicsPipeline {
             .depth_test_enable(desc.depth_format.is_some())
             .depth_write_enable(desc.depth_format.is_some())
             .depth_compare_op(vk::CompareOp::LESS);
-        let blend_attachments =
-            [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let mut blend_attachment =
+            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+        if desc.alpha_blend {
+            // Colour: src·a + dst·(1 − a). Alpha: the destination's alpha is kept (the
+            // picture stays opaque where text is drawn over it).
+            blend_attachment = blend_attachment
+                .blend_enable(true)
+                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .color_blend_op(vk::BlendOp::ADD)
+                .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                .alpha_blend_op(vk::BlendOp::ADD);
+        }
+        let blend_attachments = [blend_attachment];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -162,6 +182,7 @@ impl GraphicsPipeline {
             device.raw.destroy_shader_module(frag, None);
         }
         pipeline.raw = created.map_err(|(_, r)| r).vk(format!("vkCreateGraphicsPipelines({name})"))?[0];
+        device.note_created(1);
         device.set_name(pipeline.raw, name);
         Ok(pipeline)
     }
@@ -236,6 +257,7 @@ impl ComputePipeline {
         // SAFETY: only needed during creation.
         unsafe { device.raw.destroy_shader_module(module, None) };
         pipeline.raw = created.map_err(|(_, r)| r).vk(format!("vkCreateComputePipelines({name})"))?[0];
+        device.note_created(1);
         device.set_name(pipeline.raw, name);
         Ok(pipeline)
     }

@@ -143,6 +143,7 @@ impl Sampler {
             .max_lod(desc.max_lod);
         // SAFETY: every field was checked against the device's limits above.
         let raw = unsafe { device.raw.create_sampler(&info, None) }.vk(format!("vkCreateSampler({name})"))?;
+        device.note_created(1);
         device.set_name(raw, name);
         Ok(Sampler { raw, desc, device: device.clone() })
     }

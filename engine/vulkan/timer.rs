@@ -21,6 +21,7 @@ impl GpuTimer {
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2);
         // SAFETY: plain creation; destroyed in Drop.
         let pool = unsafe { device.raw.create_query_pool(&info, None) }.vk(format!("vkCreateQueryPool({name})"))?;
+        device.note_created(1);
         device.set_name(pool, name);
         let limits = device.limits();
         // timestampPeriod: nanoseconds per tick (1.0 on lavapipe). A queue family with

@@ -1,0 +1,217 @@
+//! The status overlay: a few lines of text drawn over the picture, from the font atlas
+//! (`font_atlas.rs`) uploaded as an `R8_UNORM` texture.
+//!
+//! Each character is one quad (two triangles, six vertices) whose texture coordinates select
+//! its glyph in the atlas; a dark translucent box behind the lines keeps them readable on any
+//! picture. The quads are built on the CPU when the text changes and written into a
+//! host-visible vertex buffer, one buffer per frame in flight: the GPU may still be reading
+//! the other frame's buffer while we write this one. Nothing is created per frame.
+//!
+//! The overlay draws in its own pass over the scene's pass (`Load::Keep`), before the blit to
+//! the swapchain, so it appears in the window but never in the scene's own pixels: the window
+//! tests capture with `--no-overlay`, and `S` saves the scene without it.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use crate::error::Result;
+use crate::texture;
+use crate::vulkan::buffer::{Buffer, MemoryLocation};
+use crate::vulkan::descriptors::{Binding, DescriptorSet};
+use crate::vulkan::device::Device;
+use crate::vulkan::image::{Image, ImageDesc};
+use crate::vulkan::offscreen::{Load, OffscreenTarget};
+use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
+use crate::vulkan::sampler::{Sampler, SamplerDesc};
+use crate::vulkan::shaders;
+use crate::window::font_atlas::FontAtlas;
+use crate::window::frames::FRAMES_IN_FLIGHT;
+
+/// One overlay vertex: where (pixels), which atlas texel (normalised) and what colour.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct OverlayVertex {
+    position: [f32; 2],
+    uv: [f32; 2],
+    colour: [f32; 4],
+}
+
+/// The push constants of `overlay.vert`.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Push {
+    target_size: [f32; 2],
+}
+
+/// The most characters drawn at once (a status line and a help line fit easily): the size of
+/// each per-frame vertex buffer, 6 vertices of 32 bytes per character, 96 KiB.
+const MAX_QUADS: usize = 512;
+/// The glyphs' size in pixels: readable at 800×600, small enough to cover little.
+const FONT_PIXELS: f32 = 15.0;
+/// Distance of the box from the window's corner, and of the text from the box's edge.
+const MARGIN: f32 = 8.0;
+const PADDING: f32 = 6.0;
+/// The box: black at 60 % opacity, dark enough for white text over a bright sky.
+const BOX: [f32; 4] = [0.0, 0.0, 0.0, 0.6];
+/// The first line white, the others light grey.
+const TEXT: [[f32; 4]; 2] = [[1.0, 1.0, 1.0, 1.0], [0.75, 0.75, 0.75, 1.0]];
+
+/// The overlay's pipeline, atlas texture and per-frame vertex buffers.
+pub struct Overlay {
+    // Drop order: the pipeline and set before the sampler and atlas they use.
+    pipeline: GraphicsPipeline,
+    set: DescriptorSet,
+    vertices: Vec<Buffer>,
+    // What each frame slot's buffer holds now: its text and its vertex count.
+    written: Vec<(Vec<String>, u32)>,
+    atlas: FontAtlas,
+    _sampler: Sampler,
+    _texture: Image,
+    device: Arc<Device>,
+}
+
+impl Overlay {
+    /// Rasterises the atlas, uploads it and builds the pipeline for targets of `format`.
+    pub fn new(device: &Arc<Device>, format: vk::Format) -> Result<Self> {
+        let atlas = FontAtlas::new(FONT_PIXELS)?;
+        let texture = texture::upload(
+            device,
+            ImageDesc::new_2d(
+                "font atlas",
+                atlas.width,
+                atlas.height,
+                vk::Format::R8_UNORM,
+                vk::ImageUsageFlags::empty(),
+            ),
+            &[&atlas.coverage],
+        )?;
+        // NEAREST: glyph quads sit on whole pixels at the atlas's own scale, so each pixel
+        // centre falls on one texel centre and reads it exactly; clamp, so no neighbour
+        // glyph bleeds in at a rectangle's edge.
+        let sampler = Sampler::new(device, "font atlas", SamplerDesc::NEAREST)?;
+        let set = DescriptorSet::new(
+            device,
+            "overlay",
+            &[Binding::Texture { view: texture.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
+        )?;
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<OverlayVertex>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        let attribute =
+            |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
+        let attributes = [
+            attribute(0, vk::Format::R32G32_SFLOAT, 0),
+            attribute(1, vk::Format::R32G32_SFLOAT, 8),
+            attribute(2, vk::Format::R32G32B32A32_SFLOAT, 16),
+        ];
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                set_layouts: &[set.layout],
+                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                alpha_blend: true,
+                ..GraphicsDesc::new("overlay", shaders::OVERLAY_VERT, shaders::OVERLAY_FRAG, format)
+            },
+        )?;
+        let bytes = (MAX_QUADS * 6 * std::mem::size_of::<OverlayVertex>()) as u64;
+        let vertices = (0..FRAMES_IN_FLIGHT)
+            .map(|i| {
+                Buffer::new(
+                    device,
+                    &format!("overlay vertices {i}"),
+                    bytes,
+                    vk::BufferUsageFlags::VERTEX_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Overlay {
+            pipeline,
+            set,
+            vertices,
+            written: vec![(Vec::new(), 0); FRAMES_IN_FLIGHT],
+            atlas,
+            _sampler: sampler,
+            _texture: texture,
+            device: device.clone(),
+        })
+    }
+
+    /// The quads for `lines`: the box, then every glyph, clipped to [`MAX_QUADS`].
+    fn layout(&self, lines: &[String]) -> Vec<OverlayVertex> {
+        let a = &self.atlas;
+        let (aw, ah) = (a.width as f32, a.height as f32);
+        let mut out = Vec::new();
+        let mut quad = |x0: f32, y0: f32, x1: f32, y1: f32, uv0: [f32; 2], uv1: [f32; 2], colour: [f32; 4]| {
+            if out.len() / 6 >= MAX_QUADS {
+                return;
+            }
+            let v = |x, y, u, t| OverlayVertex { position: [x, y], uv: [u, t], colour };
+            let (tl, tr, bl, br) = (
+                v(x0, y0, uv0[0], uv0[1]),
+                v(x1, y0, uv1[0], uv0[1]),
+                v(x0, y1, uv0[0], uv1[1]),
+                v(x1, y1, uv1[0], uv1[1]),
+            );
+            out.extend([tl, bl, br, tl, br, tr]);
+        };
+        let width = lines.iter().map(|l| a.text_width(l)).fold(0.0, f32::max);
+        let height = lines.len() as f32 * a.line_height as f32;
+        // The box samples the solid block: coverage 1 everywhere inside it.
+        let solid = [(a.solid[0] as f32 + 1.0) / aw, (a.solid[1] as f32 + 1.0) / ah];
+        quad(MARGIN, MARGIN, MARGIN + width.ceil() + 2.0 * PADDING, MARGIN + height + 2.0 * PADDING, solid, solid, BOX);
+        for (row, line) in lines.iter().enumerate() {
+            let top = MARGIN + PADDING + (row as u32 * a.line_height) as f32;
+            let mut pen = MARGIN + PADDING;
+            for c in line.chars() {
+                let Some(g) = a.glyph(c) else { continue };
+                if g.rect[2] > 0 {
+                    // Whole pixels: the pen rounded, plus the glyph's integer offset.
+                    let x = pen.round() + g.offset[0] as f32;
+                    let y = top + g.offset[1] as f32;
+                    let [gx, gy, gw, gh] = g.rect.map(|v| v as f32);
+                    let uv0 = [gx / aw, gy / ah];
+                    let uv1 = [(gx + gw) / aw, (gy + gh) / ah];
+                    quad(x, y, x + gw, y + gh, uv0, uv1, TEXT[row.min(1)]);
+                }
+                pen += g.advance;
+            }
+        }
+        out
+    }
+
+    /// Records the overlay pass for frame slot `slot`: `lines` of text over what `target`
+    /// holds. Rewrites the slot's vertex buffer only when its text changed; the caller has
+    /// waited for the slot's fence, so the GPU no longer reads that buffer.
+    pub fn record(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        target: &OffscreenTarget,
+        slot: usize,
+        lines: &[String],
+    ) -> Result<()> {
+        if self.written[slot].0 != lines {
+            let vertices = self.layout(lines);
+            self.vertices[slot].write(0, bytemuck::cast_slice(&vertices))?;
+            self.written[slot] = (lines.to_vec(), vertices.len() as u32);
+        }
+        let count = self.written[slot].1;
+        let (w, h) = target.size();
+        let push = Push { target_size: [w as f32, h as f32] };
+        target.record_pass(cmd, Load::Keep, |cmd| {
+            self.pipeline.bind(cmd, Some(self.set.set));
+            self.pipeline.push(cmd, &push);
+            // SAFETY: `cmd` is recording inside the pass; the buffer holds `count` vertices.
+            unsafe {
+                self.device.raw.cmd_bind_vertex_buffers(cmd, 0, &[self.vertices[slot].raw], &[0]);
+                self.device.raw.cmd_draw(cmd, count, 1, 0, 0);
+            }
+            Ok(())
+        })
+    }
+}
