@@ -22,35 +22,38 @@
 //!   `ground_truth.png` and one `plane_<config>.png` per configuration.
 //! - `mipgen.csv` (`image,method,where,ms,level,width,height,rmse_codes,max_err_codes`),
 //!   `mipgen.md`, `mipgen.png` (RMSE per level in sRGB codes, one line per method).
+//! - `filter_range.csv`, `filter_range.md`, `filter_range.png`: where bilinear serves (the
+//!   slide: 0.5 to 2 texels per pixel). A 256×256 crop of the Blue Marble and white noise,
+//!   shown at 0.25 to 16 texels per pixel, nearest, bilinear (level 0) and trilinear, each
+//!   by FLIP against the area-average truth (`parvo::measure::filter_range`).
+//! - `anisotropy_cost.md`: texels read per pixel by each filter and the memory traffic that
+//!   is at 1920×1080 and 60 Hz without a texture cache (the slide's "tens of GB/s").
 //!
 //! ## Try this
-//! - `--width 1280 --height 720` for the numbers REFERENCES.md quotes (slower).
+//! - `--width 1280 --height 720` for a larger plane (slower).
 //! - `--frames 50` for steadier medians on a busy machine.
 
-use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
 
 use clap::Parser;
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::lesson::{self, save_png, write_text, ReportArgs};
 use parvo::measure::metrics::{flip_mean, psnr_db};
 use parvo::measure::plot::{self, PlotSpec, Series};
-use parvo::scenes::plane::{ground_truth, median, plane_texture, PlaneCamera, PlaneScene, Shading};
+use parvo::measure::stats::median;
+use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera, PlaneScene, Shading};
 use parvo::texture::mip_chain::{self, area_reference, FilterMode, MipChain};
-use parvo::{vk, Device, Error, GpuTimer, Result, Sampler, SamplerDesc};
-
-#[allow(dead_code)] // only the blit loop and its upload are used here
-#[path = "06_mipmaps.rs"]
-mod lesson06;
+use parvo::texture::{self, blit_chain};
+use parvo::{vk, Device, GpuTimer, Result, Sampler, SamplerDesc};
 
 /// Speed against error of every filtering configuration, and of mip generation.
 #[derive(Parser, Debug)]
 #[command(about = "Report: filtering speed against error, and mip generation")]
 struct Args {
     #[command(flatten)]
-    common: CommonArgs,
+    common: ReportArgs,
     /// Image width in pixels.
     #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(64..=4096))]
     width: u32,
@@ -109,31 +112,20 @@ struct Row {
     family: &'static str,
 }
 
-fn write_file(path: &Path, text: &str) -> Result<()> {
-    let mut f = std::fs::File::create(path).map_err(|source| Error::Io {
-        action: "cannot create",
-        path: path.into(),
-        source,
-    })?;
-    f.write_all(text.as_bytes()).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
 fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> {
     let size = (args.width, args.height);
     let tex = plane_texture(256);
     let chain = MipChain::build(tex.as_raw(), [256, 256, 1], FilterMode::Srgb)?;
     let image =
-        lesson06::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
+        texture::upload_levels(device, "plane texture", &chain.to_bytes(), (256, 256), vk::Format::R8G8B8A8_SRGB)?;
     let scene = PlaneScene::new(device, &image, size, PlaneCamera::CLASSIC)?;
-    println!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
+    eprintln!("computing the supersampled ground truth at {}x{} (a few seconds)...", size.0, size.1);
     let t0 = Instant::now();
     let truth = ground_truth(&PlaneCamera::CLASSIC, &tex, size);
-    println!("  done in {:.1} s", t0.elapsed().as_secs_f64());
+    eprintln!("  done in {:.1} s", t0.elapsed().as_secs_f64());
     save_png(&dir.join("ground_truth.png"), &truth)?;
     let all = configs();
-    let samplers: Vec<Sampler> = all
+    let samplers: Vec<Arc<Sampler>> = all
         .iter()
         .map(|c| Sampler::new(device, c.name, c.sampler.with_address(vk::SamplerAddressMode::REPEAT)))
         .collect::<Result<_>>()?;
@@ -148,10 +140,10 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
                 times[k].push(ms);
             }
         }
-        print!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
-        let _ = std::io::stdout().flush();
+        // Progress on stderr (a carriage return rewrites the line), so stdout stays the table.
+        eprint!("\rtiming: round {}/{}", round + 1, WARMUP + args.frames);
     }
-    println!();
+    eprintln!();
     let mut rows = Vec::new();
     for (i, c) in all.iter().enumerate() {
         scene.frame(&sets[i], c.shading)?;
@@ -190,8 +182,8 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
             &format!("{},{:.4},{:.5},{:.3}\n", r.name.split(' ').next().unwrap_or(&r.name), r.gpu_ms, r.flip, r.psnr);
         md += &format!("| {} | {:.2} | {:.4} | {:.2} |\n", r.name, r.gpu_ms, r.flip, r.psnr);
     }
-    write_file(&dir.join("filtering.csv"), &csv)?;
-    write_file(&dir.join("filtering.md"), &md)?;
+    write_text(&dir.join("filtering.csv"), &csv)?;
+    write_text(&dir.join("filtering.md"), &md)?;
     let series: Vec<Series> = FAMILIES
         .iter()
         .map(|&f| Series {
@@ -263,28 +255,29 @@ fn mipgen(
     let (w, h) = img.dimensions();
     let extent = [w, h, 1];
     let format = vk::Format::R8G8B8A8_SRGB;
-    println!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
-    // GPU blit chain (lesson 06's loop), timed with timestamps around the loop alone.
-    let image = lesson06::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
+    eprintln!("mip generation on a {w}x{h} sRGB image ({} levels)...", mip_chain::level_count(w, h, 1));
+    // GPU blit chain (the loop lesson 06 teaches), timed with timestamps around the loop alone.
+    let image = blit_chain::upload_with_blits(device, "mipgen blit", img.as_raw(), (w, h), format)?;
     let timer = GpuTimer::new(device, "blit chain timer")?;
     let mut times = Vec::new();
     for frame in 0..WARMUP + args.frames {
         device.submit_once("timed blit chain", |cmd| {
             // Every level back to TRANSFER_DST (contents kept: the old layout is not
-            // UNDEFINED), after the previous run's shader-read transitions, so the loop runs
-            // again exactly as the first time.
+            // UNDEFINED), after the previous run's shader-read transitions (the stages the
+            // blit loop hands the levels to), so the loop runs again exactly as the first time.
+            // Nothing writes a level in SHADER_READ_ONLY_OPTIMAL: no access to make available.
             image.barrier(
                 cmd,
                 image.full_range(),
                 (vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
-                (vk::PipelineStageFlags2::ALL_COMMANDS, vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE),
                 (
-                    vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
-                    vk::AccessFlags2::TRANSFER_WRITE | vk::AccessFlags2::TRANSFER_READ,
+                    vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::NONE,
                 ),
+                (vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT, vk::AccessFlags2::TRANSFER_WRITE),
             );
             timer.start(cmd);
-            lesson06::record_blit_chain(device, cmd, &image);
+            blit_chain::record_blit_chain(device, cmd, &image);
             timer.stop(cmd);
             Ok(())
         })?;
@@ -358,11 +351,84 @@ fn mipgen(
     Ok(())
 }
 
+/// Where bilinear serves: error of nearest, bilinear and trilinear against texels per pixel.
+fn filter_range(device: &Arc<Device>, dir: &Path) -> Result<()> {
+    let earth = texture::load_rgba8(&lesson::asset("earth/earth-blue-marble.jpg"))?;
+    let photo = image::imageops::crop_imm(&earth, 2800, 560, 256, 256).to_image();
+    let noise = lesson::noise_texture(256, 256, 7);
+    let scales = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0];
+    let mut csv =
+        String::from("texture,texels_per_pixel,nearest_flip,bilinear_flip,trilinear_flip,bilinear_over_trilinear\n");
+    let mut md = String::from(
+        "| texture | texels per pixel | nearest | bilinear (level 0) | trilinear | bilinear / trilinear |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
+    let mut series = Vec::new();
+    for (name, tex) in [("photo", &photo), ("noise", &noise)] {
+        eprintln!("filter range: {name} at {} scales...", scales.len());
+        let (image, _) = texture::upload_with_mips(
+            device,
+            name,
+            tex,
+            vk::Format::R8G8B8A8_UNORM,
+            FilterMode::Unorm,
+            vk::ImageUsageFlags::empty(),
+        )?;
+        let rows = parvo::measure::filter_range::measure(device, tex, &image, (128, 128), &scales)?;
+        for r in &rows {
+            let ratio = f64::from(r.bilinear / r.trilinear);
+            csv += &format!(
+                "{name},{},{:.5},{:.5},{:.5},{ratio:.3}\n",
+                r.texels_per_pixel, r.nearest, r.bilinear, r.trilinear
+            );
+            md += &format!(
+                "| {name} | {} | {:.4} | {:.4} | {:.4} | {ratio:.2} |\n",
+                r.texels_per_pixel, r.nearest, r.bilinear, r.trilinear
+            );
+        }
+        let line = |label: &str, f: &dyn Fn(&parvo::measure::filter_range::RangeRow) -> f32| Series {
+            label: format!("{label}, {name}"),
+            points: rows.iter().map(|r| (r.texels_per_pixel, f64::from(f(r)))).collect(),
+            line: true,
+        };
+        series.push(line("nearest", &|r| r.nearest));
+        series.push(line("bilinear", &|r| r.bilinear));
+        series.push(line("trilinear", &|r| r.trilinear));
+    }
+    print!("{md}");
+    write_text(&dir.join("filter_range.csv"), &csv)?;
+    write_text(&dir.join("filter_range.md"), &md)?;
+    let spec = PlotSpec {
+        title: "Where bilinear serves: error against texels per pixel",
+        x_label: "log10 texels per pixel (0.25 to 16)",
+        y_label: "mean FLIP vs area-average truth",
+        log_x: true,
+        log_y: false,
+    };
+    plot::write_png(&dir.join("filter_range.png"), &spec, &series)?;
+
+    use parvo::measure::filter_range::FilterCost;
+    let mut md = String::from(
+        "| filter | texels read per pixel | GB/s at 1920x1080, 60 Hz, RGBA8, no cache |\n| --- | --- | --- |\n",
+    );
+    for (name, cost) in [
+        ("nearest", FilterCost::Nearest),
+        ("bilinear", FilterCost::Bilinear),
+        ("trilinear", FilterCost::Trilinear),
+        ("anisotropic x2", FilterCost::Anisotropic(2)),
+        ("anisotropic x4", FilterCost::Anisotropic(4)),
+        ("anisotropic x8", FilterCost::Anisotropic(8)),
+        ("anisotropic x16", FilterCost::Anisotropic(16)),
+    ] {
+        md += &format!("| {name} | {} | {:.1} |\n", cost.texels(), cost.uncached_gb_per_s((1920, 1080), 60, 4));
+    }
+    print!("{md}");
+    write_text(&dir.join("anisotropy_cost.md"), &md)
+}
+
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let dir = args.common.out.join("report");
-    parvo::lesson::create_parent(&dir.join("filtering.csv"))?;
-    filtering(&device, &args, &dir)?;
+    let dir = &args.common.out;
+    filtering(&device, &args, dir)?;
     let mut csv = String::from("image,method,where,ms,level,width,height,rmse_codes,max_err_codes\n");
     let (mut md, mut series) = (String::new(), Vec::new());
     // An odd-sized image (where the blit chain's single bilinear tap loses texels) and a
@@ -372,8 +438,8 @@ fn run(args: Args) -> Result<()> {
         mipgen(&device, &args, &img, &mut csv, &mut md, &mut series)?;
         md += "\n";
     }
-    write_file(&dir.join("mipgen.csv"), &csv)?;
-    write_file(&dir.join("mipgen.md"), &md)?;
+    write_text(&dir.join("mipgen.csv"), &csv)?;
+    write_text(&dir.join("mipgen.md"), &md)?;
     let spec = PlotSpec {
         title: "Mip generation: error of each level",
         x_label: "mip level",
@@ -382,6 +448,7 @@ fn run(args: Args) -> Result<()> {
         log_y: false,
     };
     plot::write_png(&dir.join("mipgen.png"), &spec, &series)?;
+    filter_range(&device, dir)?;
     lesson::finish(&device)
 }
 

@@ -19,11 +19,9 @@
 //! The derivatives are axis-aligned, where every scale-factor approximation the spec
 //! allows agrees with the exact length (so no √2 slack is needed).
 
-mod common;
-
 use std::sync::Arc;
 
-use common::{assert_clean, lavapipe};
+use parvo::measure::screenshot::{assert_clean, lavapipe};
 use parvo::texture::mip_chain::{level_count, FilterMode, MipChain};
 use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::vulkan::shaders;
@@ -56,7 +54,7 @@ fn noise(count: u32, seed: u32) -> Vec<u8> {
 
 /// A texture of `dims` dimensions with an exact mip chain, on the GPU and for the reference.
 struct TestTexture {
-    image: Image,
+    image: Arc<Image>,
     reference: RefImage,
     dims: usize,
 }
@@ -115,12 +113,7 @@ fn render_case(
     case: &Case,
 ) -> Vec<f32> {
     let sampler = Sampler::new(device, case.name, case.desc).unwrap();
-    let set = DescriptorSet::new(
-        device,
-        case.name,
-        &[Binding::Texture { view: tex.image.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-    )
-    .unwrap();
+    let set = DescriptorSet::new(device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
     let v4 = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
     let push = Push { origin: v4(case.origin), dx: v4(case.dx), dy: v4(case.dy) };
     target
@@ -169,7 +162,7 @@ fn pipeline_for(
     device: &Arc<Device>,
     tex: &TestTexture,
     target: &OffscreenTarget,
-) -> (GraphicsPipeline, Sampler, DescriptorSet) {
+) -> (GraphicsPipeline, Arc<Sampler>, DescriptorSet) {
     let frag =
         [shaders::SAMPLE_AFFINE_FRAG_D1, shaders::SAMPLE_AFFINE_FRAG_D2, shaders::SAMPLE_AFFINE_FRAG_D3][tex.dims - 1];
     pipeline_with(device, tex, target, frag)
@@ -180,14 +173,9 @@ fn pipeline_with(
     tex: &TestTexture,
     target: &OffscreenTarget,
     frag: &[u32],
-) -> (GraphicsPipeline, Sampler, DescriptorSet) {
+) -> (GraphicsPipeline, Arc<Sampler>, DescriptorSet) {
     let sampler = Sampler::new(device, "layout", SamplerDesc::NEAREST).unwrap();
-    let set = DescriptorSet::new(
-        device,
-        "layout",
-        &[Binding::Texture { view: tex.image.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-    )
-    .unwrap();
+    let set = DescriptorSet::new(device, "layout", &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
     let pipeline = GraphicsPipeline::new(
         device,
         &GraphicsDesc {
@@ -386,16 +374,8 @@ fn shader_anisotropy_matches_the_anisotropic_reference() {
         let gpu = {
             // origin.w carries the maximum anisotropy to the shader.
             let sampler = Sampler::new(&device, case.name, case.desc).unwrap();
-            let set = DescriptorSet::new(
-                &device,
-                case.name,
-                &[Binding::Texture {
-                    view: tex.image.view,
-                    sampler: sampler.raw,
-                    stages: vk::ShaderStageFlags::FRAGMENT,
-                }],
-            )
-            .unwrap();
+            let set =
+                DescriptorSet::new(&device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
             let push = Push {
                 origin: [case.origin[0], case.origin[1], 0.0, max as f32],
                 dx: [dx[0], dx[1], 0.0, 0.0],

@@ -10,7 +10,6 @@
 //!
 //! One window per process (winit allows one event loop per process), so one test function.
 
-mod common;
 mod xvfb;
 
 use std::sync::Arc;
@@ -18,6 +17,7 @@ use std::time::Duration;
 
 use glam::Mat3;
 use parvo::geometry::pan_zoom::PanZoom;
+use parvo::measure::screenshot::{assert_clean, lavapipe, output_dir};
 use parvo::lesson::noise_texture;
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::textured_quad::{quad, QuadVertex};
@@ -25,7 +25,7 @@ use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
 use parvo::window::{self, WindowOptions};
 use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, DeviceConfig, GraphicsDesc, GraphicsPipeline};
-use parvo::{Image, ImageDesc, Result, Sampler, SamplerDesc, Validation};
+use parvo::{ImageDesc, Result, Sampler, SamplerDesc, Validation};
 
 /// std430 `mat3` for `texture_quad.vert`: three columns padded to 16 bytes.
 #[repr(C)]
@@ -40,8 +40,6 @@ struct NoiseScene {
     sets: [DescriptorSet; 2],
     vertices: Buffer,
     indices: Buffer,
-    _samplers: [Sampler; 2],
-    _texture: Image,
     bilinear: bool,
     view: PanZoom,
     device: Arc<Device>,
@@ -60,13 +58,7 @@ impl NoiseScene {
         let repeat = vk::SamplerAddressMode::REPEAT;
         let nearest = Sampler::new(device, "nearest", SamplerDesc::NEAREST.with_address(repeat))?;
         let linear = Sampler::new(device, "linear", SamplerDesc::LINEAR.with_address(repeat))?;
-        let set = |s: &Sampler| {
-            DescriptorSet::new(
-                device,
-                "noise",
-                &[Binding::Texture { view: texture.view, sampler: s.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
-            )
-        };
+        let set = |s: &Arc<Sampler>| DescriptorSet::new(device, "noise", &[Binding::fragment_texture(&texture, s)]);
         let sets = [set(&nearest)?, set(&linear)?];
         let bindings = [vk::VertexInputBindingDescription {
             binding: 0,
@@ -110,8 +102,6 @@ impl NoiseScene {
             sets,
             vertices,
             indices,
-            _samplers: [nearest, linear],
-            _texture: texture,
             bilinear: false,
             view: PanZoom::new(f64::from(TEXELS), [0.0, 0.0, 1.0, 1.0]),
             device: device.clone(),
@@ -179,7 +169,7 @@ fn assert_same(name: &str, window: &image::RgbaImage, headless: &image::RgbaImag
     // check that lessons use is looser; here any difference is a framework bug.
     let first = window.enumerate_pixels().zip(headless.pixels()).find(|((_, _, a), b)| a != b);
     if let Some(((x, y, a), b)) = first {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/screenshots");
+        let dir = output_dir();
         let _ = std::fs::create_dir_all(&dir);
         let _ = window.save(dir.join(format!("{name}-window.png")));
         let _ = headless.save(dir.join(format!("{name}-headless.png")));
@@ -197,12 +187,12 @@ fn window_shows_the_headless_pixels_and_survives_keys_and_resizes() {
 
     // The references, headless, on a device of their own.
     let (nearest, bilinear) = {
-        let device = common::lavapipe();
+        let device = lavapipe();
         let mut scene = NoiseScene::new(&device).expect("scene");
         let a = render_headless(&device, &mut scene, (w, h), time).expect("headless");
         scene.bilinear = true;
         let b = render_headless(&device, &mut scene, (w, h), time).expect("headless");
-        common::assert_clean(&device);
+        assert_clean(&device);
         (a, b)
     };
     assert_ne!(nearest, bilinear, "the two filters must give different pictures, or the key test proves nothing");
@@ -225,7 +215,7 @@ fn window_shows_the_headless_pixels_and_survives_keys_and_resizes() {
     });
     let device = window::run(&options, NoiseScene::new).expect("window run");
     let driven = driver.join();
-    common::assert_clean(&device);
+    assert_clean(&device);
     if let Err(panic) = driven {
         std::panic::resume_unwind(panic);
     }

@@ -7,3 +7,4 @@ pub mod orbit;
 pub mod pan_zoom;
 pub mod sphere;
 pub mod uv_projection;
+pub mod vertex;

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::instance::Validation;
 
 /// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
 #[derive(Clone, Debug, clap::Args)]
@@ -25,6 +26,32 @@ impl CommonArgs {
     /// Opens the chosen device (validation on whenever the layer is installed).
     pub fn open_device(&self) -> Result<Arc<Device>> {
         Device::new(&DeviceConfig { device: self.device.clone(), ..Default::default() })
+    }
+}
+
+/// Options every report program (`samples/report_*.rs`, `make report`) accepts: the same
+/// device choice as a lesson, and a folder for its CSV, Markdown and plots.
+#[derive(Clone, Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
+    /// Default: the PARVO_DEVICE environment variable, else the best device found.
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub device: Option<String>,
+    /// Folder the tables, CSV files and plots are written to.
+    #[arg(long, default_value = "out/report", value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+impl ReportArgs {
+    /// Opens the chosen device with validation off unless `PARVO_VALIDATION` says otherwise:
+    /// reports time the driver, and the layer's own work would be timed with it.
+    pub fn open_device(&self) -> Result<Arc<Device>> {
+        let validation = match std::env::var("PARVO_VALIDATION").as_deref() {
+            Ok("1") => Some(Validation::Required),
+            Ok(_) => None,
+            Err(_) => Some(Validation::Off),
+        };
+        Device::new(&DeviceConfig { device: self.device.clone(), validation, ..Default::default() })
     }
 }
 
@@ -71,18 +98,51 @@ pub fn noise_texture(width: u32, height: u32, seed: u32) -> image::RgbaImage {
     })
 }
 
+/// The path of a file under the repository's `assets/` folder, found from the crate root (so a
+/// lesson finds its textures from any working directory).
+pub fn asset(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(relative)
+}
+
+/// The temporary name a file is written under before it is renamed to `path`.
+fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(".partial");
+    path.with_file_name(name)
+}
+
+/// Renames the finished temporary file to its final name (an atomic step on one file system).
+fn publish(tmp: &Path, path: &Path) -> Result<()> {
+    std::fs::rename(tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(tmp);
+        Error::Io { action: "cannot write", path: path.into(), source }
+    })?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
 /// Writes `img` as a PNG, creating the folder. It writes a temporary file first and renames
 /// it, so a crash or a full disk never leaves a half-written PNG under the final name.
 pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     create_parent(path)?;
-    let tmp = path.with_extension("png.partial");
+    let tmp = partial_path(path);
     img.save_with_format(&tmp, image::ImageFormat::Png).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::Image { path: path.into(), message: format!("cannot write PNG: {e}") }
     })?;
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io { action: "cannot write", path: path.into(), source })?;
-    println!("wrote {}", path.display());
-    Ok(())
+    publish(&tmp, path)
+}
+
+/// Writes a text file (CSV, Markdown, JSON) the same way as [`save_png`]: folder created,
+/// temporary file, then a rename, so no reader ever sees half a table.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    create_parent(path)?;
+    let tmp = partial_path(path);
+    std::fs::write(&tmp, text).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Io { action: "cannot write", path: path.into(), source }
+    })?;
+    publish(&tmp, path)
 }
 
 /// Lays images out in a grid, `columns` wide, with a 4-pixel dark gap: lessons put the cases

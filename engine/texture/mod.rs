@@ -2,6 +2,7 @@
 //! chains and their exact CPU filter ([`mip_chain`]), and a CPU reference sampler that
 //! follows Vulkan's filtering equations ([`reference_sampler`]).
 
+pub mod blit_chain;
 pub mod mip_chain;
 pub mod reference_sampler;
 
@@ -16,6 +17,17 @@ use crate::texture::mip_chain::{FilterMode, MipChain};
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::{texel_size, Image, ImageDesc};
+
+/// How a texture's mip chain is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum MipGen {
+    /// GPU blits, each level from the one above ([`blit_chain`]): fast, but inexact for odd
+    /// sizes.
+    Blit,
+    /// The exact area filter on the CPU ([`mip_chain::MipChain`]), in linear light for sRGB.
+    Exact,
+}
 
 /// Reads and decodes an image file, with errors that name the file.
 fn decode(path: &Path) -> Result<image::DynamicImage> {
@@ -42,7 +54,7 @@ pub fn load_luma8(path: &Path) -> Result<image::GrayImage> {
 /// unless `levels` holds only level 0 and the caller fills the rest (e.g. by blits) itself,
 /// in which case the image is left in `TRANSFER_DST_OPTIMAL` for levels 1.. and level 0 in
 /// `TRANSFER_DST_OPTIMAL` as well.
-pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Result<Image> {
+pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Result<Arc<Image>> {
     let texel = texel_size(desc.format).ok_or_else(|| {
         Error::invalid(
             format!("format of texture {}", desc.name),
@@ -145,12 +157,18 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
         }
         Ok(())
     })?;
-    Ok(image)
+    // Shared: the descriptor sets that sample it keep it alive.
+    Ok(Arc::new(image))
 }
 
 /// Uploads an 8-bit RGBA picture as a one-level 2D texture (`R8G8B8A8_SRGB` for colour,
 /// `R8G8B8A8_UNORM` for data such as normal maps).
-pub fn upload_rgba8(device: &Arc<Device>, name: &str, img: &image::RgbaImage, format: vk::Format) -> Result<Image> {
+pub fn upload_rgba8(
+    device: &Arc<Device>,
+    name: &str,
+    img: &image::RgbaImage,
+    format: vk::Format,
+) -> Result<Arc<Image>> {
     let desc = ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED);
     upload(device, desc, &[img.as_raw()])
 }
@@ -170,7 +188,7 @@ pub fn upload_with_mips(
     format: vk::Format,
     mode: FilterMode,
     extra_usage: vk::ImageUsageFlags,
-) -> Result<(Image, f64)> {
+) -> Result<(Arc<Image>, f64)> {
     let start = Instant::now();
     let chain = MipChain::build(img.as_raw(), [img.width(), img.height(), 1], mode)?;
     let smaller: Vec<Vec<u8>> = (1..chain.levels.len()).map(|l| chain.level_bytes(l)).collect();
@@ -182,4 +200,21 @@ pub fn upload_with_mips(
         ..ImageDesc::new_2d(name, img.width(), img.height(), format, vk::ImageUsageFlags::SAMPLED | extra_usage)
     };
     Ok((upload(device, desc, &levels)?, ms))
+}
+
+/// Uploads a 2D chain made on the CPU, level 0 first (every level given). The image is
+/// sampled and also a transfer source, so its levels can be read back.
+pub fn upload_levels(
+    device: &Arc<Device>,
+    name: &str,
+    levels: &[Vec<u8>],
+    (width, height): (u32, u32),
+    format: vk::Format,
+) -> Result<Arc<Image>> {
+    let desc = ImageDesc {
+        mip_levels: levels.len() as u32,
+        ..ImageDesc::new_2d(name, width, height, format, vk::ImageUsageFlags::TRANSFER_SRC)
+    };
+    let slices: Vec<&[u8]> = levels.iter().map(|l| l.as_slice()).collect();
+    upload(device, desc, &slices)
 }

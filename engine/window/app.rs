@@ -677,7 +677,7 @@ fn resident_mb() -> Option<f64> {
 
 fn print_report<S: Scene>(app: &App<S>, counts: CreationCounts, rss_end: Option<f64>) {
     let s = &app.stats;
-    let median = crate::scenes::plane::median;
+    let median = crate::measure::stats::median;
     let (cpu, gpu) = (median(&s.cpu_ms), median(&s.gpu_ms));
     let fps = match (s.after_first, s.last_present) {
         (Some((start, _)), Some(end)) if app.frame > 1 => (app.frame - 1) as f64 / (end - start).as_secs_f64(),

@@ -20,7 +20,7 @@ use crate::texture;
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
-use crate::vulkan::image::{Image, ImageDesc};
+use crate::vulkan::image::ImageDesc;
 use crate::vulkan::offscreen::{Load, OffscreenTarget};
 use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::{Sampler, SamplerDesc};
@@ -59,15 +59,13 @@ const TEXT: [[f32; 4]; 2] = [[1.0, 1.0, 1.0, 1.0], [0.75, 0.75, 0.75, 1.0]];
 
 /// The overlay's pipeline, atlas texture and per-frame vertex buffers.
 pub struct Overlay {
-    // Drop order: the pipeline and set before the sampler and atlas they use.
+    // The set keeps the atlas texture and its sampler alive.
     pipeline: GraphicsPipeline,
     set: DescriptorSet,
     vertices: Vec<Buffer>,
     // What each frame slot's buffer holds now: its text and its vertex count.
     written: Vec<(Vec<String>, u32)>,
     atlas: FontAtlas,
-    _sampler: Sampler,
-    _texture: Image,
     device: Arc<Device>,
 }
 
@@ -93,7 +91,7 @@ impl Overlay {
         let set = DescriptorSet::new(
             device,
             "overlay",
-            &[Binding::Texture { view: texture.view, sampler: sampler.raw, stages: vk::ShaderStageFlags::FRAGMENT }],
+            &[Binding::fragment_texture(&texture, &sampler)],
         )?;
         let bindings = [vk::VertexInputBindingDescription {
             binding: 0,
@@ -136,8 +134,6 @@ impl Overlay {
             vertices,
             written: vec![(Vec::new(), 0); FRAMES_IN_FLIGHT],
             atlas,
-            _sampler: sampler,
-            _texture: texture,
             device: device.clone(),
         })
     }

@@ -1,18 +1,22 @@
-//! Shared test harness: a lavapipe device with validation required, a validation check, and
-//! screenshot comparison with NVIDIA FLIP.
+//! Screenshot tests: a lavapipe device with validation required, the validation check, and
+//! comparison with a reference image by NVIDIA FLIP.
 //!
-//! Screenshot references live in `tests/reference/NAME.png` and double as the README's
-//! pictures. They are lavapipe's images, so screenshot tests always render on lavapipe, even
-//! on a machine with a GPU. On failure the actual image and a FLIP difference image are
-//! written to `target/screenshots/`; re-bless on purpose with `PARVO_BLESS=1 make test` and
-//! say why in the commit message.
-
-#![allow(dead_code)] // each test binary uses a different part of the harness
+//! References live in `tests/reference/NAME.png` and double as the README's pictures. They
+//! are lavapipe's images, so screenshot tests always render on lavapipe, even on a machine
+//! with a GPU. On failure the actual image and a FLIP difference image are written to
+//! `target/screenshots/` (under `CARGO_TARGET_DIR` when that is set) and the message says
+//! where; re-bless on purpose with `PARVO_BLESS=1 make test` and say why in the commit
+//! message. A missing reference is written locally, but fails under CI (`CI=true`).
+//!
+//! These are test helpers: like `assert!`, they panic when the check fails (that is how a
+//! Rust test fails), and only tests call them.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use parvo::{Device, DeviceConfig, Validation};
+use crate::measure::metrics::flip_map;
+use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::instance::Validation;
 
 /// A lavapipe device with the validation layer required (tests never run without it).
 ///
@@ -49,30 +53,26 @@ pub struct Thresholds {
     pub percentile: Option<(f32, f32)>,
 }
 
+/// The repository's root (references are found from here, not from the working directory).
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The per-pixel FLIP error map of `actual` against `reference` (same size).
-pub fn flip_map(reference: &image::RgbaImage, actual: &image::RgbaImage) -> nv_flip::FlipImageFloat {
-    let rgb = |img: &image::RgbaImage| -> Vec<u8> { img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect() };
-    let (w, h) = actual.dimensions();
-    nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference)),
-        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(actual)),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    )
+/// Where failed screenshots go: `$CARGO_TARGET_DIR/screenshots`, else `target/screenshots`.
+pub fn output_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from).join("screenshots")
 }
 
-/// Mean FLIP error of `actual` against `reference`.
-pub fn flip_mean(reference: &image::RgbaImage, actual: &image::RgbaImage) -> f32 {
-    nv_flip::FlipPool::from_image(&flip_map(reference, actual)).mean()
+/// The reference image `tests/reference/{name}.png`.
+pub fn reference_path(name: &str) -> PathBuf {
+    root().join("tests/reference").join(format!("{name}.png"))
 }
 
-/// Compares `actual` with `tests/reference/{name}.png` using FLIP.
+/// Compares `actual` with `tests/reference/{name}.png` using FLIP; panics with the measured
+/// error and the paths of the actual and difference images when a threshold is exceeded.
 pub fn check_screenshot(name: &str, actual: &image::RgbaImage, t: Thresholds) {
-    let reference_path = root().join("tests/reference").join(format!("{name}.png"));
-    let out_dir = root().join("target/screenshots");
+    let reference_path = reference_path(name);
+    let out_dir = output_dir();
     let bless = std::env::var_os("PARVO_BLESS").is_some_and(|v| v == "1");
     let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
     if bless || !reference_path.exists() {
@@ -82,17 +82,19 @@ pub fn check_screenshot(name: &str, actual: &image::RgbaImage, t: Thresholds) {
                 reference_path.display()
             );
         }
-        actual.save(&reference_path).unwrap_or_else(|e| panic!("cannot write {}: {e}", reference_path.display()));
+        if let Err(e) = crate::lesson::save_png(&reference_path, actual) {
+            panic!("cannot write reference: {e}");
+        }
         eprintln!("wrote reference {} (commit it, with the reason in the message)", reference_path.display());
         return;
     }
-    let reference = image::open(&reference_path)
-        .unwrap_or_else(|e| panic!("cannot read reference {}: {e}", reference_path.display()))
-        .to_rgba8();
-    std::fs::create_dir_all(&out_dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", out_dir.display()));
+    let reference = match image::open(&reference_path) {
+        Ok(img) => img.to_rgba8(),
+        Err(e) => panic!("cannot read reference {}: {e}", reference_path.display()),
+    };
     let actual_path = out_dir.join(format!("{name}-actual.png"));
     if reference.dimensions() != actual.dimensions() {
-        actual.save(&actual_path).ok();
+        crate::lesson::save_png(&actual_path, actual).ok();
         panic!(
             "{name}: size {:?} differs from the reference's {:?}; actual image: {}",
             actual.dimensions(),
@@ -116,9 +118,11 @@ pub fn check_screenshot(name: &str, actual: &image::RgbaImage, t: Thresholds) {
     }
     if !failures.is_empty() {
         let diff_path = out_dir.join(format!("{name}-difference.png"));
-        actual.save(&actual_path).ok();
+        crate::lesson::save_png(&actual_path, actual).ok();
         let diff = error_map.apply_color_lut(&nv_flip::magma_lut());
-        image::RgbImage::from_raw(w, h, diff.to_vec()).map(|d| d.save(&diff_path).ok());
+        if let Some(rgb) = image::RgbImage::from_raw(w, h, diff.to_vec()) {
+            crate::lesson::save_png(&diff_path, &image::DynamicImage::ImageRgb8(rgb).to_rgba8()).ok();
+        }
         panic!(
             "screenshot {name} differs from {}: {}\n  actual: {}\n  difference: {}\n  if the change is intended, re-bless with `PARVO_BLESS=1 make test` and give the reason in the commit message",
             reference_path.display(),
