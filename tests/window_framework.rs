@@ -17,8 +17,8 @@ use std::time::Duration;
 
 use glam::Mat3;
 use parvo::geometry::pan_zoom::PanZoom;
-use parvo::measure::screenshot::{assert_clean, lavapipe, output_dir};
 use parvo::lesson::noise_texture;
+use parvo::measure::screenshot::{assert_clean, lavapipe, output_dir};
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::textured_quad::{quad, QuadVertex};
 use parvo::vulkan::offscreen::Load;

@@ -88,11 +88,7 @@ impl Overlay {
         // centre falls on one texel centre and reads it exactly; clamp, so no neighbour
         // glyph bleeds in at a rectangle's edge.
         let sampler = Sampler::new(device, "font atlas", SamplerDesc::NEAREST)?;
-        let set = DescriptorSet::new(
-            device,
-            "overlay",
-            &[Binding::fragment_texture(&texture, &sampler)],
-        )?;
+        let set = DescriptorSet::new(device, "overlay", &[Binding::fragment_texture(&texture, &sampler)])?;
         let bindings = [vk::VertexInputBindingDescription {
             binding: 0,
             stride: std::mem::size_of::<OverlayVertex>() as u32,
