@@ -35,6 +35,27 @@ use crate::vulkan::offscreen::OffscreenTarget;
 /// frame `i` can be rendered headless with `--time` set to the same value.
 pub const FRAME_TIME: f64 = 1.0 / 60.0;
 
+/// The keys every window has (`engine/window/app.rs`), for `--help` and the start message.
+pub const WINDOW_KEYS: &[(&str, &str)] = &[
+    ("←/→", "previous/next picture of the lesson"),
+    ("Space", "pause/resume the animation"),
+    ("S", "save the current frame as a PNG (without the overlay)"),
+    ("Esc", "quit (so does closing the window)"),
+];
+
+/// The controls as `--help` and the window print them: the lesson's keys, the window's,
+/// then the pictures ←/→ steps through.
+pub fn controls_text(lesson: &[(&str, &str)], pictures: &[&str]) -> String {
+    let mut out = String::from("controls:");
+    for (key, what) in lesson.iter().chain(WINDOW_KEYS) {
+        out.push_str(&format!("\n  {key:<12} {what}"));
+    }
+    if !pictures.is_empty() {
+        out.push_str(&format!("\n  pictures: {}", pictures.join(", ")));
+    }
+    out
+}
+
 /// A key a lesson can react to, by its position on a US keyboard (the physical key, not the
 /// letter the layout types). The window keeps `Space` (pause), `S` (save), `Esc` (quit) and
 /// `←`/`→` (the lesson's pictures) for itself; a scene never sees them.

@@ -1,6 +1,8 @@
 //! What every lesson shares: command-line options, opening the device, writing PNGs safely
 //! and turning any error (or validation message) into a clear message and exit status 1.
 
+mod window_args;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -8,6 +10,7 @@ use std::sync::Arc;
 use crate::error::{Error, Result};
 use crate::vulkan::device::{Device, DeviceConfig};
 use crate::vulkan::instance::Validation;
+pub use window_args::{parse, run, PresentModeArg, WindowArgs};
 
 /// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
 #[derive(Clone, Debug, clap::Args)]

@@ -22,7 +22,7 @@ use crate::texture::{self, blit_chain, MipGen};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::Image;
-use crate::vulkan::offscreen::OffscreenTarget;
+use crate::vulkan::offscreen::{Load, OffscreenTarget};
 use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::{Sampler, SamplerDesc};
 use crate::vulkan::shaders;
@@ -105,18 +105,98 @@ pub enum Shading {
     ShaderAnisotropic(u32),
 }
 
-/// The plane scene rendered into an sRGB target of a fixed size, with one texture.
-pub struct PlaneScene {
-    /// The camera.
-    pub camera: PlaneCamera,
-    /// The render target (`R8G8B8A8_SRGB`: the shader's linear output is encoded on write).
-    pub target: OffscreenTarget,
+/// The plane's two pipelines (hardware filtering, shader anisotropy) and its texture: draws
+/// the plane into any `R8G8B8A8_SRGB` target of any size, recorded into a caller's command
+/// buffer ([`PlanePass::record`]). [`PlaneScene`] pairs it with a target of its own; lessons
+/// 06 and 07 use it directly for their window scenes.
+pub struct PlanePass {
     texture: Arc<Image>,
     hardware: GraphicsPipeline,
     shader_aniso: GraphicsPipeline,
     device: Arc<Device>,
     // Only its layout is used (compatible with every set made by `descriptor_set`).
     _layout_set: DescriptorSet,
+}
+
+/// The plane's colour format: the shader writes linear light and the target encodes it.
+pub const PLANE_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+
+impl PlanePass {
+    /// Builds both pipelines for `texture` (an sRGB texture, ideally with a mip chain).
+    pub fn new(device: &Arc<Device>, texture: &Arc<Image>) -> Result<Self> {
+        let layout_sampler = Sampler::new(device, "plane layout sampler", SamplerDesc::LINEAR)?;
+        let layout_set =
+            DescriptorSet::new(device, "plane layout set", &[Binding::fragment_texture(texture, &layout_sampler)])?;
+        let make = |name: &str, frag: &[u32]| {
+            GraphicsPipeline::new(
+                device,
+                &GraphicsDesc {
+                    set_layouts: &[layout_set.layout],
+                    push_constant_bytes: std::mem::size_of::<PlanePush>() as u32,
+                    ..GraphicsDesc::new(name, shaders::FULLSCREEN_TRIANGLE_VERT, frag, PLANE_FORMAT)
+                },
+            )
+        };
+        let hardware = make("plane (hardware filtering)", shaders::PLANE_FRAG_HARDWARE)?;
+        let shader_aniso = make("plane (shader anisotropy)", shaders::PLANE_FRAG_SHADER_ANISO)?;
+        Ok(PlanePass {
+            texture: texture.clone(),
+            hardware,
+            shader_aniso,
+            device: device.clone(),
+            _layout_set: layout_set,
+        })
+    }
+
+    /// The descriptor set that hands this pass's texture and `sampler` to the shader.
+    pub fn descriptor_set(&self, sampler: &Arc<Sampler>) -> Result<DescriptorSet> {
+        DescriptorSet::new(&self.device, "plane set", &[Binding::fragment_texture(&self.texture, sampler)])
+    }
+
+    /// Binds, pushes and draws, inside a pass over a `size` target.
+    fn draw(
+        &self,
+        cmd: vk::CommandBuffer,
+        size: (u32, u32),
+        camera: &PlaneCamera,
+        set: &DescriptorSet,
+        shading: Shading,
+    ) {
+        let (pipeline, max_aniso) = match shading {
+            Shading::Hardware => (&self.hardware, 1.0),
+            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+        };
+        pipeline.bind(cmd, Some(set.set));
+        pipeline.push(cmd, &camera.push(size.0, size.1, max_aniso));
+        crate::vulkan::commands::draw(&self.device, cmd, 3);
+    }
+
+    /// Records the plane seen from `camera` into `target` (a [`PLANE_FORMAT`] target) with
+    /// `set` (from [`PlanePass::descriptor_set`]), without submitting.
+    pub fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        target: &OffscreenTarget,
+        camera: &PlaneCamera,
+        set: &DescriptorSet,
+        shading: Shading,
+    ) -> Result<()> {
+        // The full-screen triangle writes every pixel (plane or sky), so the clear colour never
+        // shows: all zeros is the one a GPU can clear without writing (a compressed clear).
+        target.record_pass(cmd, Load::Clear([0.0; 4]), |cmd| {
+            self.draw(cmd, target.size(), camera, set, shading);
+            Ok(())
+        })
+    }
+}
+
+/// The plane scene rendered into an sRGB target of a fixed size, with one texture.
+pub struct PlaneScene {
+    /// The camera.
+    pub camera: PlaneCamera,
+    /// The render target (`R8G8B8A8_SRGB`: the shader's linear output is encoded on write).
+    pub target: OffscreenTarget,
+    pass: PlanePass,
 }
 
 impl PlaneScene {
@@ -128,55 +208,24 @@ impl PlaneScene {
         (width, height): (u32, u32),
         camera: PlaneCamera,
     ) -> Result<Self> {
-        let format = vk::Format::R8G8B8A8_SRGB;
-        let layout_sampler = Sampler::new(device, "plane layout sampler", SamplerDesc::LINEAR)?;
-        let layout_set =
-            DescriptorSet::new(device, "plane layout set", &[Binding::fragment_texture(texture, &layout_sampler)])?;
-        let make = |name: &str, frag: &[u32]| {
-            GraphicsPipeline::new(
-                device,
-                &GraphicsDesc {
-                    set_layouts: &[layout_set.layout],
-                    push_constant_bytes: std::mem::size_of::<PlanePush>() as u32,
-                    ..GraphicsDesc::new(name, shaders::FULLSCREEN_TRIANGLE_VERT, frag, format)
-                },
-            )
-        };
-        let hardware = make("plane (hardware filtering)", shaders::PLANE_FRAG_HARDWARE)?;
-        let shader_aniso = make("plane (shader anisotropy)", shaders::PLANE_FRAG_SHADER_ANISO)?;
-        let target = OffscreenTarget::new(device, "plane target", width, height, format, false)?;
-        Ok(PlaneScene {
-            camera,
-            target,
-            texture: texture.clone(),
-            hardware,
-            shader_aniso,
-            device: device.clone(),
-            _layout_set: layout_set,
-        })
+        let pass = PlanePass::new(device, texture)?;
+        let target = OffscreenTarget::new(device, "plane target", width, height, PLANE_FORMAT, false)?;
+        Ok(PlaneScene { camera, target, pass })
     }
 
     /// The descriptor set that hands this scene's texture and `sampler` to the shader.
     pub fn descriptor_set(&self, sampler: &Arc<Sampler>) -> Result<DescriptorSet> {
-        DescriptorSet::new(&self.device, "plane set", &[Binding::fragment_texture(&self.texture, sampler)])
+        self.pass.descriptor_set(sampler)
     }
 
     /// Draws one frame with `set` (from [`PlaneScene::descriptor_set`]) into the target and
     /// returns its GPU milliseconds (timestamps around the pass). Read the image with
     /// `self.target.read_rgba8()`.
     pub fn frame(&self, set: &DescriptorSet, shading: Shading) -> Result<f64> {
-        let (w, h) = self.target.size();
-        let (pipeline, max_aniso) = match shading {
-            Shading::Hardware => (&self.hardware, 1.0),
-            Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
-        };
-        let push = self.camera.push(w, h, max_aniso);
-        // The full-screen triangle writes every pixel (plane or sky), so the clear colour never
-        // shows: all zeros is the one a GPU can clear without writing (a compressed clear).
+        let size = self.target.size();
+        // Cleared to zeros, as in `PlanePass::record`.
         self.target.render("plane", [0.0; 4], |cmd| {
-            pipeline.bind(cmd, Some(set.set));
-            pipeline.push(cmd, &push);
-            crate::vulkan::commands::draw(&self.device, cmd, 3);
+            self.pass.draw(cmd, size, &self.camera, set, shading);
             Ok(())
         })
     }

@@ -18,7 +18,7 @@ use winit::raw_window_handle::{HasDisplayHandle, HasWindowHandle, RawWindowHandl
 use winit::window::{Window, WindowId};
 
 use crate::error::{Error, Result, VkContext};
-use crate::scene::{render_headless, Button, Frame, Key, Pointer, Scene, FRAME_TIME};
+use crate::scene::{controls_text, render_headless, Button, Frame, Key, Pointer, Scene, FRAME_TIME};
 use crate::vulkan::device::{CreationCounts, Device};
 use crate::vulkan::image::image_barrier;
 use crate::vulkan::offscreen::OffscreenTarget;
@@ -27,14 +27,6 @@ use crate::window::overlay::Overlay;
 use crate::window::surface::Surface;
 use crate::window::swapchain::{Acquired, PresentChoice, PresentMode, Swapchain};
 use crate::window::WindowOptions;
-
-/// The keys the window keeps for itself, for `--help` and the start message.
-pub const WINDOW_CONTROLS: &[(&str, &str)] = &[
-    ("←/→", "previous/next picture of the lesson"),
-    ("Space", "pause/resume the animation"),
-    ("S", "save the current frame as a PNG (without the overlay)"),
-    ("Esc", "quit (so does closing the window)"),
-];
 
 pub(super) fn run<S: Scene>(
     options: &WindowOptions,
@@ -154,6 +146,7 @@ struct App<S: Scene> {
     picture: usize,
     cursor: Option<(f32, f32)>,
     held: Vec<Button>,
+    closed: bool,
     stats: FrameStats,
 }
 
@@ -175,6 +168,7 @@ impl<S: Scene> App<S> {
             picture: 0,
             cursor: None,
             held: Vec::new(),
+            closed: false,
             stats: FrameStats::default(),
         }
     }
@@ -182,6 +176,15 @@ impl<S: Scene> App<S> {
     fn fail(&mut self, event_loop: &ActiveEventLoop, e: Error) {
         if self.error.is_none() {
             self.error = Some(e);
+        }
+        event_loop.exit();
+    }
+
+    /// The window was closed (or destroyed): end the loop; the exit status is 0.
+    fn close(&mut self, event_loop: &ActiveEventLoop) {
+        if !self.closed {
+            eprintln!("window: closed");
+            self.closed = true;
         }
         event_loop.exit();
     }
@@ -283,7 +286,7 @@ impl<S: Scene> App<S> {
 
     /// Draws and presents one frame.
     fn draw_frame(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
-        if !self.ensure_swapchain()? {
+        if self.closed || !self.ensure_swapchain()? {
             return Ok(());
         }
         let lines = if self.options.overlay { self.overlay_lines() } else { Vec::new() };
@@ -306,6 +309,11 @@ impl<S: Scene> App<S> {
             Acquired::Image { index, suboptimal } => (index, suboptimal),
             Acquired::OutOfDate => {
                 self.resized = true;
+                return Ok(());
+            }
+            Acquired::SurfaceLost => {
+                // The window was destroyed under us (e.g. `xdotool windowclose`): as closed.
+                self.close(event_loop);
                 return Ok(());
             }
         };
@@ -441,7 +449,7 @@ impl<S: Scene> ApplicationHandler for App<S> {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let result = match event {
             WindowEvent::CloseRequested | WindowEvent::Destroyed => {
-                event_loop.exit();
+                self.close(event_loop);
                 Ok(())
             }
             WindowEvent::Resized(_) => {
@@ -653,18 +661,6 @@ fn lesson_key(code: KeyCode) -> Option<Key> {
         K::Tab => Key::Tab,
         _ => return None,
     })
-}
-
-/// The controls, as printed when the window opens and by `--help`.
-pub fn controls_text(lesson: &[(&str, &str)], pictures: &[&str]) -> String {
-    let mut out = String::from("controls:");
-    for (key, what) in lesson.iter().chain(WINDOW_CONTROLS) {
-        out.push_str(&format!("\n  {key:<12} {what}"));
-    }
-    if !pictures.is_empty() {
-        out.push_str(&format!("\n  pictures: {}", pictures.join(", ")));
-    }
-    out
 }
 
 /// This process's resident memory in MB (`VmRSS` of `/proc/self/status`), where Linux has it.

@@ -74,6 +74,9 @@ pub enum Acquired {
     /// `ERROR_OUT_OF_DATE_KHR`: nothing was acquired and the semaphore was not touched;
     /// recreate the swapchain and try again.
     OutOfDate,
+    /// `ERROR_SURFACE_LOST_KHR`: the window is gone (destroyed by its owner or the window
+    /// system); nothing was acquired.
+    SurfaceLost,
 }
 
 /// The swapchain, its images and one render-finished semaphore per image.
@@ -297,12 +300,14 @@ impl Swapchain {
         match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, signal, vk::Fence::null()) } {
             Ok((index, suboptimal)) => Ok(Acquired::Image { index, suboptimal }),
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
+            Err(vk::Result::ERROR_SURFACE_LOST_KHR) => Ok(Acquired::SurfaceLost),
             Err(result) => Err(Error::Vulkan { call: "vkAcquireNextImageKHR".into(), result }),
         }
     }
 
     /// Presents image `index` once `render_finished[index]` is signalled. Returns whether the
-    /// swapchain should be recreated (`SUBOPTIMAL_KHR` or `ERROR_OUT_OF_DATE_KHR`).
+    /// swapchain should be recreated (`SUBOPTIMAL_KHR` or `ERROR_OUT_OF_DATE_KHR`); a lost
+    /// surface (the window is gone) counts as that too, and the next acquire reports it.
     pub fn present(&self, index: u32) -> Result<bool> {
         let waits = [self.render_finished[index as usize]];
         let swapchains = [self.raw];
@@ -312,7 +317,7 @@ impl Swapchain {
         // SAFETY: the image was acquired and a submission that signals `waits` was queued.
         match unsafe { self.loader.queue_present(self.device.queue, &info) } {
             Ok(suboptimal) => Ok(suboptimal),
-            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(true),
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR | vk::Result::ERROR_SURFACE_LOST_KHR) => Ok(true),
             Err(result) => Err(Error::Vulkan { call: "vkQueuePresentKHR".into(), result }),
         }
     }
