@@ -37,6 +37,14 @@
 //! - `out/06_chain_256x64.png`: the slide's non-square 256×64 chain, read back from the GPU
 //!   level by level and laid side by side (256×64, 128×32, …, 2×1, 1×1).
 //!
+//! ## In a window
+//! `--window` shows the plane live, the camera moving slowly forward, so the flicker of the
+//! no-mipmap picture is seen as what it is: motion. `m` steps through the four modes, `n`
+//! switches the mip chain off and on (the flicker comes and goes), `t` tints the levels,
+//! `+`/`-` change the LOD bias; drag tilts the camera, the wheel zooms (field of view);
+//! `←`/`→` step through the pictures below. The window draws the same [`MipmapScene`] the
+//! PNGs are rendered from, so a capture and a PNG of the same setting and `--time` agree.
+//!
 //! ## Erratum on the slide
 //! The slide labels its second mode "nearest-mipmap-linear" and its third
 //! "linear-mipmap-nearest". In OpenGL's naming (filter first, then mip selection) the second,
@@ -48,25 +56,31 @@
 //! - `--mode nearest-mipmap-nearest --lod-bias -2` and watch the noise come back near the
 //!   horizon (a negative bias picks too detailed a level).
 //! - `--lod-bias 1.5` for the opposite mistake: everything blurs.
+//! - `--window`, then `n`: watch the far half sparkle while the camera moves, and calm down
+//!   when the mip chain comes back.
 //! - `--mipgen exact` and compare `06_linear_mipmap_linear.png` with the blit version: with a
 //!   power-of-two texture they nearly agree; lesson tests show where they differ (odd sizes).
 
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
-use parvo::lesson::{self, save_png, CommonArgs};
-use parvo::scenes::plane::{plane_texture, plane_texture_image, PlaneCamera, PlaneScene, Shading};
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
+use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::plane::{
+    plane_texture, plane_texture_image, PlaneCamera, PlanePass, PlaneScene, Shading, PLANE_FORMAT,
+};
 use parvo::texture::mip_chain::{self, FilterMode, MipChain};
 use parvo::texture::{blit_chain, MipGen};
-use parvo::{texture, vk, Device, Image, Result, Sampler, SamplerDesc};
+use parvo::{texture, vk, DescriptorSet, Device, Image, Result, Sampler, SamplerDesc};
 
 /// Lesson 06: minification, mip chains and the four mip modes.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 06: minification, mipmaps and the four mip modes")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Which plane images to draw: all, or one mode (`none` = no mipmaps).
     #[arg(long, value_enum, default_value_t = ModeArg::All)]
     mode: ModeArg,
@@ -238,17 +252,7 @@ fn tinted_plane_texture(device: &Arc<Device>) -> Result<Arc<Image>> {
     )
 }
 
-/// Draws the plane with `sampler` (REPEAT is set here: the texture tiles the plane).
-fn render_plane(
-    device: &Arc<Device>,
-    texture: &Arc<Image>,
-    sampler: SamplerDesc,
-    size: (u32, u32),
-) -> Result<image::RgbaImage> {
-    render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)
-}
-
-/// [`render_plane`] from any camera.
+/// Draws the plane with `sampler` from `camera` (REPEAT is set here: the texture tiles the plane).
 fn render_plane_from(
     device: &Arc<Device>,
     texture: &Arc<Image>,
@@ -261,8 +265,8 @@ fn render_plane_from(
     scene.render(&sampler, Shading::Hardware)
 }
 
-/// Flicker, made visible in a still picture: the plane drawn twice, the camera moved forward
-/// by `step` world units in between (0.01 is about one texel: a tiny move). Returns the
+/// Flicker, made visible in a still picture: the plane drawn twice from `start`, the camera
+/// moved forward by `step` world units in between (0.01 is about one texel: a tiny move). Returns the
 /// per-pixel change (×4, as grey) and its mean over the upper half of the image (the far
 /// plane and the sky) in 8-bit levels. Without mipmaps far pixels jump to unrelated texels
 /// (the slide's flicker); with mipmaps they change about as little as the camera moved.
@@ -271,10 +275,11 @@ fn flicker(
     texture: &Arc<Image>,
     sampler: SamplerDesc,
     size: (u32, u32),
+    start: PlaneCamera,
     step: f32,
 ) -> Result<(image::RgbaImage, f64)> {
-    let a = render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)?;
-    let b = render_plane_from(device, texture, sampler, size, PlaneCamera { forward: step, ..PlaneCamera::CLASSIC })?;
+    let a = render_plane_from(device, texture, sampler, size, start)?;
+    let b = render_plane_from(device, texture, sampler, size, PlaneCamera { forward: start.forward + step, ..start })?;
     let mut far = (0.0f64, 0u64);
     let diff = image::RgbaImage::from_fn(size.0, size.1, |x, y| {
         let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
@@ -286,6 +291,175 @@ fn flicker(
         image::Rgba([g, g, g, 255])
     });
     Ok((diff, far.0 / far.1.max(1) as f64))
+}
+
+/// How fast the camera moves forward, in world units per second (1 unit = 128 texels of the
+/// plane): slow enough to follow, fast enough that the far plane sparkles without mipmaps.
+/// Time 0 is the lesson's still pictures (`PlaneCamera::CLASSIC`).
+const CAMERA_SPEED: f32 = 0.25;
+
+/// The plane pictures the lesson writes, in the order `←`/`→` steps through them; the first
+/// (no mipmaps: the problem) is where the window starts.
+const PICTURES: [&str; 7] = [
+    "06_no_mipmaps",
+    "06_nearest_mipmap_nearest",
+    "06_linear_mipmap_nearest",
+    "06_nearest_mipmap_linear",
+    "06_linear_mipmap_linear",
+    "06_tinted_levels",
+    "06_tinted_trilinear",
+];
+
+/// The keys of the window (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("m", "next of the slide's four mip modes"),
+    ("n", "mip chain off/on (off: level 0 only, the far plane sparkles)"),
+    ("t", "tinted levels off/on (which level the sampler reads)"),
+    ("+/-", "LOD bias up/down by 0.5"),
+    ("r", "reset the camera"),
+    ("drag", "tilt the camera (pitch)"),
+    ("wheel", "zoom (field of view)"),
+];
+
+/// The lesson's scene: the plane with one of the four modes, the mip chain on or off, plain
+/// or tinted levels, a LOD bias, the camera moving forward with time. The PNGs and the
+/// window are both drawn from it.
+struct MipmapScene {
+    plain: PlanePass,
+    tinted: PlanePass,
+    /// Index into [`MODES`] of the slide mode, 1..=4.
+    mode: usize,
+    mips: bool,
+    tint: bool,
+    lod_bias: f32,
+    camera: PlaneCamera,
+    // The sampler of the current setting, inside the set (made when a setting changes,
+    // never per frame).
+    set: DescriptorSet,
+    device: Arc<Device>,
+}
+
+impl MipmapScene {
+    /// The scene with the plane texture's chain made by `mipgen`, showing picture 0.
+    fn new(device: &Arc<Device>, mipgen: MipGen, lod_bias: f32) -> Result<Self> {
+        let plain = PlanePass::new(device, &plane_texture_image(device, mipgen)?)?;
+        let tinted = PlanePass::new(device, &tinted_plane_texture(device)?)?;
+        let sampler = Sampler::new(device, "plane sampler", MODES[0].1)?;
+        let set = plain.descriptor_set(&sampler)?;
+        let mut scene = MipmapScene {
+            plain,
+            tinted,
+            mode: 1,
+            mips: false,
+            tint: false,
+            lod_bias,
+            camera: PlaneCamera::CLASSIC,
+            set,
+            device: device.clone(),
+        };
+        scene.show_picture(0)?;
+        Ok(scene)
+    }
+
+    /// The sampler of the current setting: the mode's filters, its mip chain or level 0 only
+    /// (`max_lod` 0, as the no-mipmap picture), and the bias.
+    fn sampler_desc(&self) -> SamplerDesc {
+        let mode = MODES[self.mode].1;
+        let max_lod = if self.mips { mode.max_lod } else { 0.0 };
+        SamplerDesc { max_lod, lod_bias: self.lod_bias, ..mode }
+    }
+
+    /// A new sampler and descriptor set for the current setting (the caller has waited for
+    /// the GPU, so the old set may go).
+    fn rebuild(&mut self) -> Result<()> {
+        let sampler = Sampler::new(&self.device, "plane sampler", self.sampler_desc())?;
+        let pass = if self.tint { &self.tinted } else { &self.plain };
+        self.set = pass.descriptor_set(&sampler)?;
+        Ok(())
+    }
+}
+
+impl Scene for MipmapScene {
+    fn name(&self) -> &str {
+        "06_mipmaps"
+    }
+
+    fn status(&self) -> String {
+        format!(
+            "{}, mip chain {}{}, LOD bias {:+.1}",
+            MODES[self.mode].0.replace('_', "-"),
+            if self.mips { "on" } else { "off (level 0 only)" },
+            if self.tint { ", levels tinted" } else { "" },
+            self.lod_bias
+        )
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Char('m') => self.mode = self.mode % 4 + 1,
+            Key::Char('n') => self.mips = !self.mips,
+            Key::Char('t') => self.tint = !self.tint,
+            Key::Plus => self.lod_bias = (self.lod_bias + 0.5).min(8.0),
+            Key::Minus => self.lod_bias = (self.lod_bias - 0.5).max(-8.0),
+            Key::Char('r') => {
+                self.camera = PlaneCamera::CLASSIC;
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        }
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        match input {
+            // Drag up looks up towards the horizon, down looks down at the plane.
+            Pointer::Drag { button: Button::Left, dy, .. } => {
+                self.camera.pitch_deg = (self.camera.pitch_deg + 0.2 * dy).clamp(3.0, 80.0);
+                dy != 0.0
+            }
+            // Each notch narrows the field of view by 10 % (zoom in) or widens it.
+            Pointer::Wheel { lines, .. } => {
+                self.camera.fov_y_deg = (self.camera.fov_y_deg * 0.9f32.powf(lines)).clamp(5.0, 100.0);
+                lines != 0.0
+            }
+            Pointer::Drag { .. } => false,
+        }
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        // Picture 0 is slide mode 1 without its chain; 1..=4 the four modes; then the tinted
+        // levels with mode 2 (bands) and mode 4 (blended).
+        (self.mode, self.mips, self.tint) = match index {
+            0 => (1, false, false),
+            1..=4 => (index, true, false),
+            5 => (2, true, true),
+            _ => (4, true, true),
+        };
+        self.rebuild()
+    }
+
+    fn animates(&self) -> bool {
+        true
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: PLANE_FORMAT, depth: false }
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let camera = PlaneCamera { forward: self.camera.forward + CAMERA_SPEED * frame.time as f32, ..self.camera };
+        let pass = if self.tint { &self.tinted } else { &self.plain };
+        pass.record(frame.cmd, frame.target, &camera, &self.set, Shading::Hardware)
+    }
 }
 
 fn run(args: Args) -> Result<()> {
@@ -312,36 +486,35 @@ fn run(args: Args) -> Result<()> {
         "plane texture 256x256 RGBA8: {} bytes alone, {} with its {} levels; the driver allocated {} bytes",
         plane.base_bytes, plane.chain_bytes, texture.desc.mip_levels, texture.memory_bytes
     );
-    for (i, (name, desc)) in MODES.into_iter().enumerate() {
-        if !args.mode.wants(i) {
+    // The five mode pictures and the two tinted ones, drawn by the scene the window shows, at
+    // `--time` (0: the camera at its start).
+    let time = args.window.time;
+    let mut scene = MipmapScene::new(&device, args.mipgen, args.lod_bias)?;
+    for (i, name) in PICTURES.iter().enumerate() {
+        if i < MODES.len() && !args.mode.wants(i) {
             continue;
         }
-        let img = render_plane(&device, &texture, SamplerDesc { lod_bias: args.lod_bias, ..desc }, size)?;
-        save_png(&out.join(format!("06_{name}.png")), &img)?;
+        scene.show_picture(i)?;
+        save_png(&out.join(format!("{name}.png")), &render_headless(&device, &mut scene, size, time)?)?;
     }
+    drop(scene);
     // Flicker: the change between two frames a tiny camera step apart.
-    let (none, none_change) = flicker(&device, &texture, SamplerDesc::NEAREST, size, 0.01)?;
-    let (tri, tri_change) = flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, size, 0.01)?;
+    let start = PlaneCamera { forward: CAMERA_SPEED * time as f32, ..PlaneCamera::CLASSIC };
+    let (none, none_change) = flicker(&device, &texture, SamplerDesc::NEAREST, size, start, 0.01)?;
+    let (tri, tri_change) = flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, size, start, 0.01)?;
     println!(
         "a camera step of 0.01 changes the far half by {none_change:.2} levels per pixel without mipmaps, \
          {tri_change:.2} with trilinear"
     );
     save_png(&out.join("06_flicker.png"), &lesson::grid(&[&none, &tri], 2))?;
-
-    let tinted = tinted_plane_texture(&device)?;
-    let bias = args.lod_bias;
-    let img =
-        render_plane(&device, &tinted, SamplerDesc { lod_bias: bias, ..SamplerDesc::LINEAR_MIPMAP_NEAREST }, size)?;
-    save_png(&out.join("06_tinted_levels.png"), &img)?;
-    let img =
-        render_plane(&device, &tinted, SamplerDesc { lod_bias: bias, ..SamplerDesc::LINEAR_MIPMAP_LINEAR }, size)?;
-    save_png(&out.join("06_tinted_trilinear.png"), &img)?;
     lesson::finish(&device)
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common, size) = (args.window.clone(), args.common.clone(), (args.width, args.height));
+    let (mipgen, lod_bias) = (args.mipgen, args.lod_bias);
+    lesson::run(window, common, size, |device| MipmapScene::new(device, mipgen, lod_bias), || run(args))
 }
 
 #[cfg(test)]
@@ -354,6 +527,16 @@ mod tests {
     use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
     use parvo::scenes::plane::{ground_truth, plane_texture, PlaneCamera};
     use parvo::SamplerDesc;
+
+    /// Draws the plane with `sampler` (REPEAT is set here: the texture tiles the plane).
+    fn render_plane(
+        device: &Arc<Device>,
+        texture: &Arc<Image>,
+        sampler: SamplerDesc,
+        size: (u32, u32),
+    ) -> Result<image::RgbaImage> {
+        render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)
+    }
 
     /// Test size: small enough for a few seconds on lavapipe, large enough to show the horizon.
     const SIZE: (u32, u32) = (256, 192);
@@ -403,8 +586,10 @@ mod tests {
     fn mipmaps_remove_the_flicker() {
         let device = lavapipe();
         let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
-        let (none, none_change) = flicker(&device, &texture, SamplerDesc::NEAREST, SIZE, 0.01).unwrap();
-        let (tri, tri_change) = flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE, 0.01).unwrap();
+        let (none, none_change) =
+            flicker(&device, &texture, SamplerDesc::NEAREST, SIZE, PlaneCamera::CLASSIC, 0.01).unwrap();
+        let (tri, tri_change) =
+            flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE, PlaneCamera::CLASSIC, 0.01).unwrap();
         println!("far-half change per pixel: no mipmaps {none_change:.2} levels, trilinear {tri_change:.2}");
         assert!(none_change > 3.0 * tri_change, "no mipmaps {none_change} vs trilinear {tri_change}");
         check_screenshot("06_flicker", &parvo::lesson::grid(&[&none, &tri], 2), PLANE);

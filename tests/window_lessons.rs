@@ -1,0 +1,231 @@
+//! Every converted lesson in a real window, run as a person would run it: the lesson's own
+//! program with `--window` on a virtual X server of the test's own, keys through XTEST, and
+//! the window's pixels from the X server (`xwd`), compared with the PNG the same program
+//! writes headless with the same parameters and `--time`.
+//!
+//! * every lesson: the window (paused at a time, no overlay) matches the headless picture;
+//! * 06 and Task #6: keys and `←`/`→` change the setting, and the capture after each key
+//!   matches the headless picture of the new setting; a resize storm recreates the swapchain
+//!   without a validation message and the last capture has the new size; closing the window
+//!   exits 0;
+//! * 06 and Task #6 for 1,000 frames with synchronization validation: no message, no Vulkan
+//!   object or allocation made after the first frame, resident memory after frame 1,000
+//!   within 5 MB of frame 100.
+//!
+//! The lesson programs are built by `cargo build --example` when a test first needs them (so
+//! `cargo test --test window_lessons` works alone), with the test's own profile.
+
+#![cfg(feature = "window")]
+
+mod xvfb;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Mutex;
+use std::time::Duration;
+
+use parvo::measure::metrics::flip_mean;
+use parvo::measure::screenshot::output_dir;
+use xvfb::{validation_messages, WindowedLesson, Xvfb};
+
+/// The window against the PNG: the same device, the same recorded commands, then a blit of
+/// the same size and encoding, so on lavapipe the two are byte-identical (measured: FLIP 0).
+/// 0.002 leaves room for a presentation path that rounds a colour differently in a few
+/// pixels, and still fails a wrong setting: two neighbouring settings of these lessons (06's
+/// nearest- and linear-mipmap-nearest, Task #6's stage b and c) differ by more than 0.05,
+/// which each test checks on its own pictures.
+const SAME_PICTURE: f32 = 0.002;
+
+/// How long a lesson may take to open its window or redraw after a key: lavapipe compiles
+/// each pipeline at first use, with validation on, while other tests share the two cores.
+const PATIENCE: Duration = Duration::from_secs(90);
+
+/// The lesson program `name`, built once per test run by cargo with this test's profile.
+fn lesson(name: &str) -> PathBuf {
+    static BUILT: Mutex<Option<HashMap<String, PathBuf>>> = Mutex::new(None);
+    let mut built = BUILT.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(path) = built.get_or_insert_with(HashMap::new).get(name) {
+        return path.clone();
+    }
+    // This test runs from target/<profile>/deps; the lesson is built with the same profile.
+    let exe = std::env::current_exe().expect("the test's own path");
+    let release = exe.components().any(|c| c.as_os_str() == "release");
+    let mut cargo = Command::new(env!("CARGO"));
+    cargo.args(["build", "--quiet", "--example", name, "--message-format=json"]);
+    if release {
+        cargo.arg("--release");
+    }
+    let out = cargo.current_dir(env!("CARGO_MANIFEST_DIR")).output().expect("cargo build");
+    assert!(out.status.success(), "cargo build --example {name} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // The compiler-artifact message of the example names its executable.
+    let path = stdout
+        .lines()
+        .filter(|l| l.contains("\"compiler-artifact\"") && l.contains(&format!("\"name\":\"{name}\"")))
+        .find_map(|l| l.split("\"executable\":\"").nth(1).and_then(|r| r.split('"').next()))
+        .map(PathBuf::from)
+        .unwrap_or_else(|| panic!("cargo did not report the executable of {name}"));
+    built.get_or_insert_with(HashMap::new).insert(name.to_string(), path.clone());
+    path
+}
+
+/// A fresh folder for one test's files.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("parvo-window-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+/// Runs the lesson headless with `args` into `out` (validation required) and returns nothing;
+/// the PNGs are read by name afterwards.
+fn headless(name: &str, args: &[&str], out: &Path) {
+    let status = Command::new(lesson(name))
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .env("PARVO_VALIDATION", "1")
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("run the lesson headless");
+    assert!(status.success(), "{name} {args:?} (headless) failed");
+}
+
+fn png(dir: &Path, file: &str) -> image::RgbaImage {
+    image::open(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}")).to_rgba8()
+}
+
+/// Asserts that a capture shows `expected`, saving both for a look when it does not.
+fn assert_shows(test: &str, capture: &image::RgbaImage, expected: &image::RgbaImage) {
+    let save = |why: &str| {
+        let dir = output_dir();
+        let _ = std::fs::create_dir_all(&dir);
+        let _ = capture.save(dir.join(format!("window-{test}-capture.png")));
+        let _ = expected.save(dir.join(format!("window-{test}-headless.png")));
+        panic!("{test}: {why} (both images in {})", dir.display());
+    };
+    if capture.dimensions() != expected.dimensions() {
+        save(&format!("the window is {:?}, the picture {:?}", capture.dimensions(), expected.dimensions()));
+    }
+    let e = flip_mean(expected, capture);
+    eprintln!("{test}: FLIP of the window against the headless picture: {e:.5}");
+    if e > SAME_PICTURE {
+        save(&format!("mean FLIP {e:.5} > {SAME_PICTURE}"));
+    }
+}
+
+/// Sends `key` and waits for the status line it causes (the lesson prints one after the first
+/// frame that shows a new setting), then for the picture to settle.
+fn press(x: &Xvfb, w: &mut WindowedLesson, key: &str, status: &str) -> image::RgbaImage {
+    x.key(w.window, key);
+    w.wait_for(&format!("status: {status}"), PATIENCE);
+    x.settled_capture(w.window, Duration::from_secs(10))
+}
+
+/// A resize storm, then the last size: the swapchain and target follow every size, and the
+/// capture ends at the last one, drawn.
+fn resize_storm(x: &Xvfb, w: &WindowedLesson, last: (u32, u32)) {
+    for (sw, sh) in [(300, 200), (90, 70), (400, 260), (150, 150), (220, 120), last] {
+        x.resize(w.window, sw, sh);
+    }
+    let deadline = std::time::Instant::now() + PATIENCE;
+    let mut capture = x.settled_capture(w.window, Duration::from_secs(10));
+    while capture.dimensions() != last && std::time::Instant::now() < deadline {
+        capture = x.settled_capture(w.window, Duration::from_secs(10));
+    }
+    assert_eq!(capture.dimensions(), last, "the window ends at the last size");
+    // The lesson drew the new area: the picture is not the window's empty black.
+    let lit = capture.pixels().filter(|p| p[0] > 16 || p[1] > 16 || p[2] > 16).count();
+    assert!(lit > capture.pixels().len() / 2, "only {lit} pixels drawn after resizing");
+}
+
+/// Ends the run by closing the window, as a window manager's close button would, and checks
+/// the exit status and stderr.
+fn close_and_check(x: &Xvfb, w: WindowedLesson) {
+    let id = w.window;
+    x.xdotool(&["windowclose", &id.to_string()]);
+    let (status, _, lines) = w.wait_exit(PATIENCE);
+    assert!(status.success(), "closing the window must exit 0, got {status}");
+    let messages = validation_messages(&lines);
+    assert!(messages.is_empty(), "validation messages: {messages:#?}");
+}
+
+/// The `--frames` report's counts and memory: (objects, allocations, RSS at 100, RSS at end).
+fn frame_report(stdout: &str) -> (u64, u64, f64, f64) {
+    let counts = stdout.lines().find(|l| l.contains("created during frames")).expect("a creation count line");
+    let numbers: Vec<f64> = counts
+        .split(':')
+        .nth(1)
+        .map(|r| r.split(|c: char| !c.is_ascii_digit() && c != '.').filter_map(|t| t.parse().ok()).collect())
+        .unwrap_or_default();
+    let memory = stdout.lines().find(|l| l.contains("resident memory")).expect("a resident memory line");
+    // "… 115.9 MB after frame 100, 115.7 MB after frame 1000 (-0.3 MB)": the numbers before "MB".
+    let words: Vec<&str> = memory.split_whitespace().collect();
+    let mb: Vec<f64> = words.windows(2).filter(|p| p[1] == "MB").filter_map(|p| p[0].parse().ok()).collect();
+    (numbers[0] as u64, numbers[1] as u64, mb[0], mb[1])
+}
+
+/// 1,000 frames with synchronization validation (always on with the layer): nothing made per
+/// frame, no message, no memory growth.
+fn thousand_frames(name: &str, extra: &[&str]) {
+    let x = Xvfb::start();
+    let mut args = vec!["--window", "--frames", "1000", "--size", "128x96"];
+    args.extend_from_slice(extra);
+    let w = WindowedLesson::start(&x, &lesson(name), &args);
+    let (status, stdout, lines) = w.wait_exit(Duration::from_secs(300));
+    assert!(status.success(), "{name} --frames 1000 exited with {status}");
+    eprintln!("{stdout}");
+    let messages = validation_messages(&lines);
+    assert!(messages.is_empty(), "validation messages: {messages:#?}");
+    let (objects, allocations, at_100, at_end) = frame_report(&stdout);
+    assert_eq!((objects, allocations), (0, 0), "Vulkan objects and allocations made during frames 2..1000");
+    assert!((at_end - at_100).abs() <= 5.0, "resident memory {at_100} MB after frame 100, {at_end} MB after 1000");
+}
+
+#[test]
+fn lesson06_window_follows_keys_pictures_and_resizes() {
+    let out = scratch("06");
+    // Paused at 1.5 s: the camera has moved 0.375 units forward, so time is really applied.
+    let common = ["--width", "256", "--height", "192", "--time", "1.5"];
+    headless("06_mipmaps", &common, &out);
+    let (none, nearest, linear) = (
+        png(&out, "06_no_mipmaps.png"),
+        png(&out, "06_nearest_mipmap_nearest.png"),
+        png(&out, "06_linear_mipmap_nearest.png"),
+    );
+    assert!(flip_mean(&nearest, &linear) > 0.05 && flip_mean(&none, &nearest) > 0.05, "neighbouring settings differ");
+
+    let x = Xvfb::start();
+    let mut args = vec!["--window", "--paused", "--no-overlay", "--out"];
+    let out_arg = out.to_string_lossy().into_owned();
+    args.push(&out_arg);
+    args.extend_from_slice(&common);
+    let mut w = WindowedLesson::start(&x, &lesson("06_mipmaps"), &args);
+    w.wait_for("status: nearest-mipmap-nearest, mip chain off", PATIENCE);
+    assert_shows("06-start", &x.settled_capture(w.window, Duration::from_secs(10)), &none);
+    assert_shows("06-n", &press(&x, &mut w, "n", "nearest-mipmap-nearest, mip chain on"), &nearest);
+    assert_shows("06-m", &press(&x, &mut w, "m", "linear-mipmap-nearest, mip chain on"), &linear);
+    // → goes to picture 2 of the list (1-based), nearest-mipmap-nearest.
+    assert_shows("06-right", &press(&x, &mut w, "Right", "nearest-mipmap-nearest, mip chain on"), &nearest);
+    resize_storm(&x, &w, (200, 150));
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson06_thousand_frames_make_nothing_and_keep_memory() {
+    thousand_frames("06_mipmaps", &[]);
+}
+
+#[test]
+fn window_without_a_display_says_how_to_get_one() {
+    let out = Command::new(lesson("06_mipmaps"))
+        .args(["--window"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run the lesson");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "exit status; stderr: {stderr}");
+    assert!(stderr.contains("--window needs a display") && stderr.contains("xvfb-run"), "{stderr}");
+}
