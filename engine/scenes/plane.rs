@@ -103,9 +103,12 @@ pub enum Shading {
     /// The N-sample anisotropic scheme written out in the shader, with at most this many
     /// trilinear samples along the footprint's major axis (use a trilinear sampler).
     ShaderAnisotropic(u32),
+    /// The scene's texture is a RIP-map atlas ([`crate::texture::rip_map::RipMap`]): levels
+    /// along u and v chosen separately, read with `texelFetch` (the sampler is not used).
+    RipMap,
 }
 
-/// The plane's two pipelines (hardware filtering, shader anisotropy) and its texture: draws
+/// The plane's three pipelines (hardware filtering, shader anisotropy, RIP map) and its texture: draws
 /// the plane into any `R8G8B8A8_SRGB` target of any size, recorded into a caller's command
 /// buffer ([`PlanePass::record`]). [`PlaneScene`] pairs it with a target of its own; lessons
 /// 06 and 07 use it directly for their window scenes.
@@ -113,6 +116,7 @@ pub struct PlanePass {
     texture: Arc<Image>,
     hardware: GraphicsPipeline,
     shader_aniso: GraphicsPipeline,
+    rip: GraphicsPipeline,
     device: Arc<Device>,
     // Only its layout is used (compatible with every set made by `descriptor_set`).
     _layout_set: DescriptorSet,
@@ -122,7 +126,7 @@ pub struct PlanePass {
 pub const PLANE_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 impl PlanePass {
-    /// Builds both pipelines for `texture` (an sRGB texture, ideally with a mip chain).
+    /// Builds the three pipelines for `texture` (an sRGB texture, ideally with a mip chain).
     pub fn new(device: &Arc<Device>, texture: &Arc<Image>) -> Result<Self> {
         let layout_sampler = Sampler::new(device, "plane layout sampler", SamplerDesc::LINEAR)?;
         let layout_set =
@@ -139,10 +143,12 @@ impl PlanePass {
         };
         let hardware = make("plane (hardware filtering)", shaders::PLANE_FRAG_HARDWARE)?;
         let shader_aniso = make("plane (shader anisotropy)", shaders::PLANE_FRAG_SHADER_ANISO)?;
+        let rip = make("plane (RIP map)", shaders::PLANE_FRAG_RIP)?;
         Ok(PlanePass {
             texture: texture.clone(),
             hardware,
             shader_aniso,
+            rip,
             device: device.clone(),
             _layout_set: layout_set,
         })
@@ -165,6 +171,7 @@ impl PlanePass {
         let (pipeline, max_aniso) = match shading {
             Shading::Hardware => (&self.hardware, 1.0),
             Shading::ShaderAnisotropic(n) => (&self.shader_aniso, n.max(1) as f32),
+            Shading::RipMap => (&self.rip, 1.0),
         };
         pipeline.bind(cmd, Some(set.set));
         pipeline.push(cmd, &camera.push(size.0, size.1, max_aniso));
