@@ -31,6 +31,7 @@ pub enum TangentFrame {
     /// The sphere's own parameterisation: T = east = ∂p/∂u, B = north.
     Analytic,
     /// A per-vertex tangent computed with MikkTSpace, passed as a vertex attribute.
+    #[cfg_attr(feature = "cli", value(name = "mikktspace"))]
     MikkTSpace,
     /// Per pixel from screen-space derivatives of position and UV (Christian Schüler,
     /// "Normal Mapping Without Precomputed Tangents", 2013), adapted to Vulkan.
