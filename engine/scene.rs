@@ -183,6 +183,13 @@ pub trait Scene {
         Ok(())
     }
 
+    /// Which of [`Scene::pictures`] the current setting is, if any (keys can leave them all:
+    /// lesson 06 with mode 2 and no mip chain has no PNG). The overlay shows it, and `←`/`→`
+    /// step from it. `None` by default.
+    fn picture(&self) -> Option<usize> {
+        None
+    }
+
     /// Whether the picture changes with time (the window then draws continuously; otherwise
     /// it draws only when something changes).
     fn animates(&self) -> bool {

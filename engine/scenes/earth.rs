@@ -340,6 +340,97 @@ fn shaders_for(frame: TangentFrame, output: Output) -> (&'static [u32], &'static
     (vert, frag, layout)
 }
 
+/// One of Task #6's sphere draws with its look (grey albedo, ambient light, colour format):
+/// made once, then drawn from any view into any target. The headless renders below draw it
+/// with the view it was made for; the window (`samples/task6_earth.rs`) updates its uniform
+/// block every frame with the view of the moment ([`EarthPass::update`]).
+pub struct EarthPass {
+    pass: SpherePass,
+    albedo: f32,
+    ambient: f32,
+    /// The colour format the pass draws into.
+    pub format: vk::Format,
+    layout: VertexLayout,
+    // The tessellation: fixed (stage a's coarse sphere) or chosen for the view (`None`).
+    fixed_segments: Option<u32>,
+    segments: u32,
+}
+
+impl EarthPass {
+    /// Stage a's sphere of `segments` segments, lit per vertex (`per_vertex`) or per pixel,
+    /// with grey `albedo` and `ambient` light, into `format`.
+    pub fn diffuse(
+        device: &Arc<Device>,
+        opts: &EarthView,
+        segments: u32,
+        per_vertex: bool,
+        (albedo, ambient, format): (f32, f32, vk::Format),
+    ) -> Result<Self> {
+        let layout = VertexLayout::POSITION_NORMAL;
+        let mesh = SphereMesh::new(segments, layout)?;
+        let shaders = if per_vertex {
+            (shaders::EARTH_VERT_GOURAUD, shaders::EARTH_FRAG_GOURAUD)
+        } else {
+            (shaders::EARTH_VERT_LIT, shaders::EARTH_FRAG_LIT_VERTEX_NORMAL)
+        };
+        let name = if per_vertex { "per-vertex sphere" } else { "per-pixel sphere" };
+        let globals = Globals::new(opts, albedo, ambient);
+        let pass = SpherePass::new(device, name, &mesh, shaders, &[], None, &globals, format)?;
+        Ok(EarthPass { pass, albedo, ambient, format, layout, fixed_segments: Some(segments), segments })
+    }
+
+    /// The normal-mapped Earth (`output`) in tangent frame `frame`, tessellated for `opts`.
+    pub fn stage(
+        device: &Arc<Device>,
+        opts: &EarthView,
+        textures: &EarthTextures,
+        frame: TangentFrame,
+        output: Output,
+    ) -> Result<Self> {
+        let (vert, frag, layout) = shaders_for(frame, output);
+        let segments = opts.earth_segments()?;
+        let mesh = SphereMesh::new(segments, layout)?;
+        let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, &textures.normal_map_image);
+        let (format, (albedo, ambient), images) = match output {
+            Output::Relief => (srgb, (0.8, 0.02), vec![normals]),
+            Output::Earth => (srgb, (1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
+            Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, (1.0, 0.0), vec![normals]),
+        };
+        let globals = Globals::new(opts, albedo, ambient);
+        let name = format!("earth {output:?} {}", frame.name());
+        // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
+        // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
+        let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
+        let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &images, Some(sampler), &globals, format)?;
+        Ok(EarthPass { pass, albedo, ambient, format, layout, fixed_segments: None, segments })
+    }
+
+    /// Tessellates the Earth again if `opts` (a closer eye, a taller window) needs another
+    /// segment count; stage a's coarse sphere keeps its own. The GPU must be idle.
+    pub fn retessellate(&mut self, opts: &EarthView) -> Result<()> {
+        let wanted = match self.fixed_segments {
+            Some(n) => n,
+            None => opts.earth_segments()?,
+        };
+        if wanted != self.segments {
+            self.pass.set_mesh(&SphereMesh::new(wanted, self.layout)?)?;
+            self.segments = wanted;
+        }
+        Ok(())
+    }
+
+    /// Records, outside a render pass, the uniform block for the view `opts` (camera, model
+    /// rotation, sun; the aspect ratio from `opts.width` and `opts.height`).
+    pub fn update(&self, cmd: vk::CommandBuffer, opts: &EarthView) {
+        self.pass.update_uniforms(cmd, &Globals::new(opts, self.albedo, self.ambient));
+    }
+
+    /// Records the draw, inside a render pass of [`EarthPass::format`].
+    pub fn draw(&self, cmd: vk::CommandBuffer) {
+        self.pass.draw(cmd);
+    }
+}
+
 /// Stage a's two spheres: per vertex (`per_vertex`) or per pixel, `segments` segments, into a
 /// target of `format`. Grey albedo 1 and no ambient in a float target give the diffuse term
 /// itself; returns the target (for readback) and the GPU milliseconds of each of `repeats`
@@ -349,29 +440,24 @@ pub fn render_diffuse(
     opts: &EarthView,
     segments: u32,
     per_vertex: bool,
-    (albedo, ambient, format): (f32, f32, vk::Format),
+    look: (f32, f32, vk::Format),
     repeats: usize,
 ) -> Result<(OffscreenTarget, Vec<f64>)> {
-    let mesh = SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?;
-    let shaders = if per_vertex {
-        (shaders::EARTH_VERT_GOURAUD, shaders::EARTH_FRAG_GOURAUD)
-    } else {
-        (shaders::EARTH_VERT_LIT, shaders::EARTH_FRAG_LIT_VERTEX_NORMAL)
-    };
+    let pass = EarthPass::diffuse(device, opts, segments, per_vertex, look)?;
     let name = if per_vertex { "per-vertex sphere" } else { "per-pixel sphere" };
-    let globals = Globals::new(opts, albedo, ambient);
-    let pass = SpherePass::new(device, name, &mesh, shaders, &[], None, &globals, format)?;
-    let target = OffscreenTarget::new(device, name, opts.width, opts.height, format, false)?;
-    let times = (0..repeats.max(1)).map(|_| pass.render(&target, name)).collect::<Result<Vec<f64>>>()?;
+    let target = OffscreenTarget::new(device, name, opts.width, opts.height, look.2, false)?;
+    let times = (0..repeats.max(1)).map(|_| pass.pass.render(&target, name)).collect::<Result<Vec<f64>>>()?;
     Ok((target, times))
 }
 
+/// Stage a's look: albedo 0.8 (a light grey) and a faint ambient so the night side is not
+/// pure black, in sRGB.
+pub const STAGE_A_LOOK: (f32, f32, vk::Format) = (0.8, 0.02, vk::Format::R8G8B8A8_SRGB);
+
 /// Stage a: per-vertex (left) and per-pixel (right) diffuse lighting of the coarse sphere.
 pub fn render_stage_a(device: &Arc<Device>, opts: &EarthView) -> Result<image::RgbaImage> {
-    // Albedo 0.8 (a light grey) and a faint ambient so the night side is not pure black.
-    let look = (0.8, 0.02, vk::Format::R8G8B8A8_SRGB);
-    let (left, _) = render_diffuse(device, opts, opts.lighting_segments, true, look, 1)?;
-    let (right, _) = render_diffuse(device, opts, opts.lighting_segments, false, look, 1)?;
+    let (left, _) = render_diffuse(device, opts, opts.lighting_segments, true, STAGE_A_LOOK, 1)?;
+    let (right, _) = render_diffuse(device, opts, opts.lighting_segments, false, STAGE_A_LOOK, 1)?;
     let (left, right) = (left.read_rgba8()?, right.read_rgba8()?);
     let mut both = image::RgbaImage::new(opts.width * 2, opts.height);
     image::imageops::replace(&mut both, &left, 0, 0);
@@ -389,21 +475,10 @@ pub fn render_earth_sphere(
     output: Output,
     repeats: usize,
 ) -> Result<(OffscreenTarget, Vec<f64>)> {
-    let (vert, frag, layout) = shaders_for(frame, output);
-    let mesh = SphereMesh::new(opts.earth_segments()?, layout)?;
-    let (srgb, normals) = (vk::Format::R8G8B8A8_SRGB, &textures.normal_map_image);
-    let (format, globals, images) = match output {
-        Output::Relief => (srgb, Globals::new(opts, 0.8, 0.02), vec![normals]),
-        Output::Earth => (srgb, Globals::new(opts, 1.0, 0.02), vec![normals, &textures.colour, &textures.water]),
-        Output::Normals => (vk::Format::R32G32B32A32_SFLOAT, Globals::new(opts, 1.0, 0.0), vec![normals]),
-    };
+    let pass = EarthPass::stage(device, opts, textures, frame, output)?;
     let name = format!("earth {output:?} {}", frame.name());
-    // The normals measurement compares with a CPU truth that samples level 0 bilinearly, so
-    // it must read exactly that; the pictures use trilinear (unless `--no-mipmaps`).
-    let sampler = if output == Output::Normals || !opts.mipmaps { &textures.level0 } else { &textures.trilinear };
-    let pass = SpherePass::new(device, &name, &mesh, (vert, frag), &images, Some(sampler), &globals, format)?;
-    let target = OffscreenTarget::new(device, &name, opts.width, opts.height, format, false)?;
-    let times = (0..repeats.max(1)).map(|_| pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
+    let target = OffscreenTarget::new(device, &name, opts.width, opts.height, pass.format, false)?;
+    let times = (0..repeats.max(1)).map(|_| pass.pass.render(&target, &name)).collect::<Result<Vec<f64>>>()?;
     Ok((target, times))
 }
 

@@ -6,6 +6,11 @@
 //! mesh's [`VertexLayout`], and a draw into an [`OffscreenTarget`]. [`SpherePass`] is that
 //! plumbing, so the lesson keeps only its choices.
 //!
+//! In a window the camera and the light move: [`SpherePass::update_uniforms`] replaces the
+//! uniform block inside the frame's command buffer (`vkCmdUpdateBuffer`), so one buffer
+//! serves every frame in flight: each frame's shaders read the block its own update wrote,
+//! in queue order, and no CPU write can race a frame the GPU is still drawing.
+//!
 //! [`VertexLayout`]: crate::geometry::sphere::VertexLayout
 
 use std::sync::Arc;
@@ -15,6 +20,7 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::geometry::sphere::SphereMesh;
 use crate::vulkan::buffer::Buffer;
+use crate::vulkan::commands::memory_barrier;
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::Image;
@@ -30,9 +36,11 @@ pub struct SpherePass {
     // through the Arc.
     pipeline: GraphicsPipeline,
     set: DescriptorSet,
+    uniforms: Arc<Buffer>,
     vertices: Buffer,
     indices: Buffer,
     index_count: u32,
+    pipeline_name: String,
     device: Arc<Device>,
 }
 
@@ -53,10 +61,11 @@ impl SpherePass {
         uniforms: &T,
         color_format: vk::Format,
     ) -> Result<Self> {
-        let ubo =
-            Buffer::with_data(device, &format!("{name} globals"), vk::BufferUsageFlags::UNIFORM_BUFFER, &[*uniforms])?;
+        // TRANSFER_DST too: `update_uniforms` writes it from a command buffer.
+        let usage = vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+        let ubo = Arc::new(Buffer::with_data(device, &format!("{name} globals"), usage, &[*uniforms])?);
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let mut bindings = vec![Binding::Uniform { buffer: Arc::new(ubo), stages }];
+        let mut bindings = vec![Binding::Uniform { buffer: ubo.clone(), stages }];
         for image in textures {
             let sampler = sampler.ok_or_else(|| Error::invalid("sphere pass", "textures need a sampler"))?;
             bindings.push(Binding::fragment_texture(image, sampler));
@@ -86,21 +95,80 @@ impl SpherePass {
         Ok(SpherePass {
             pipeline,
             set,
+            uniforms: ubo,
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
+            pipeline_name: name.to_string(),
             device: device.clone(),
         })
+    }
+
+    /// Replaces the vertex and index buffers with `mesh`'s (same vertex layout), keeping the
+    /// pipeline: a finer or coarser tessellation. The GPU must be idle (the old buffers go).
+    pub fn set_mesh(&mut self, mesh: &SphereMesh) -> Result<()> {
+        let name = self.pipeline_name.clone();
+        self.vertices = Buffer::with_data(
+            &self.device,
+            &format!("{name} vertices"),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            &mesh.vertices,
+        )?;
+        self.indices = Buffer::with_data(
+            &self.device,
+            &format!("{name} indices"),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &mesh.indices,
+        )?;
+        self.index_count = mesh.indices.len() as u32;
+        Ok(())
+    }
+
+    /// Records, outside a render pass, the replacement of the uniform block by `uniforms`
+    /// (the same type the pass was made with), with the barriers that order it after the
+    /// previous frame's reads and before this frame's. 65,536 bytes at most
+    /// (`vkCmdUpdateBuffer`'s limit; parvo's blocks are a few hundred).
+    pub fn update_uniforms<T: bytemuck::Pod>(&self, cmd: vk::CommandBuffer, uniforms: &T) {
+        let shaders = vk::PipelineStageFlags2::VERTEX_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER;
+        // Write-after-read: the previous frame's shaders must have read the old block before
+        // the update overwrites it (an execution dependency; nothing needs to be made visible).
+        memory_barrier(
+            &self.device,
+            cmd,
+            (shaders, vk::AccessFlags2::NONE),
+            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+        );
+        // SAFETY: `cmd` is recording outside a render pass; the buffer has TRANSFER_DST usage
+        // and holds at least size_of::<T>() bytes (it was made from a T).
+        unsafe { self.device.raw.cmd_update_buffer(cmd, self.uniforms.raw, 0, bytemuck::bytes_of(uniforms)) };
+        // Read-after-write: the update (a transfer) must land before this frame's shaders
+        // read the block.
+        memory_barrier(
+            &self.device,
+            cmd,
+            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+            (shaders, vk::AccessFlags2::UNIFORM_READ),
+        );
+    }
+
+    /// Records the draw, inside a render pass whose colour format is the pass's.
+    pub fn draw(&self, cmd: vk::CommandBuffer) {
+        self.pipeline.bind(cmd, Some(self.set.set));
+        crate::vulkan::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
+    }
+
+    /// The clear colour the pass draws over: black space; alpha 0 only in float
+    /// (`R32G32B32A32_SFLOAT`) targets, where alpha 1 then marks the pixels the sphere covers.
+    pub fn clear_colour(format: vk::Format) -> [f32; 4] {
+        [0.0, 0.0, 0.0, if format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 }]
     }
 
     /// Renders into `target` and returns the GPU milliseconds. The background is black space;
     /// its alpha is 0 only in float (`R32G32B32A32_SFLOAT`) targets, where alpha 1 then marks
     /// the pixels the sphere covers, for measurements against a CPU truth.
     pub fn render(&self, target: &OffscreenTarget, what: &str) -> Result<f64> {
-        let alpha = if target.color.desc.format == vk::Format::R32G32B32A32_SFLOAT { 0.0 } else { 1.0 };
-        target.render(what, [0.0, 0.0, 0.0, alpha], |cmd| {
-            self.pipeline.bind(cmd, Some(self.set.set));
-            crate::vulkan::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, self.index_count);
+        target.render(what, Self::clear_colour(target.color.desc.format), |cmd| {
+            self.draw(cmd);
             Ok(())
         })
     }

@@ -57,3 +57,21 @@ pub fn memory_barrier(
     // SAFETY: `cmd` is recording; a barrier only orders work and changes no resource.
     unsafe { device.raw.cmd_pipeline_barrier2(cmd, &dep) };
 }
+
+/// Sets the viewport and scissor to the rectangle `area` of the target (inside a render pass):
+/// several panels of one picture drawn side by side in one pass.
+pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, area: vk::Rect2D) {
+    let viewport = vk::Viewport {
+        x: area.offset.x as f32,
+        y: area.offset.y as f32,
+        width: area.extent.width as f32,
+        height: area.extent.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    };
+    // SAFETY: `cmd` is recording; viewport and scissor are dynamic in every parvo pipeline.
+    unsafe {
+        device.raw.cmd_set_viewport(cmd, 0, &[viewport]);
+        device.raw.cmd_set_scissor(cmd, 0, &[area]);
+    }
+}

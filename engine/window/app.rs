@@ -277,8 +277,11 @@ impl<S: Scene> App<S> {
         if !self.clock.running() {
             second.push_str("paused · ");
         }
-        if let Some(name) = pictures.get(self.picture) {
-            second.push_str(&format!("picture {}/{}: {name} (←/→) · ", self.picture + 1, pictures.len()));
+        if !pictures.is_empty() {
+            match self.scene.picture() {
+                Some(i) => second.push_str(&format!("picture {}/{}: {} (←/→) · ", i + 1, pictures.len(), pictures[i])),
+                None => second.push_str("not one of the lesson's pictures (←/→) · "),
+            }
         }
         second.push_str("Space pause · S save · Esc quit");
         vec![self.scene.status(), second]
@@ -370,8 +373,10 @@ impl<S: Scene> App<S> {
             KeyCode::ArrowLeft | KeyCode::ArrowRight => {
                 let count = self.scene.pictures().len();
                 if count > 0 {
+                    // From the picture the setting is now (a key may have changed it).
+                    let now = self.scene.picture().unwrap_or(self.picture);
                     let step = if code == KeyCode::ArrowRight { 1 } else { count - 1 };
-                    self.picture = (self.picture + step) % count;
+                    self.picture = (now + step) % count;
                     // The scene may replace textures or pipelines the GPU still uses.
                     self.device.wait_idle()?;
                     self.scene.show_picture(self.picture)?;
@@ -496,8 +501,10 @@ impl<S: Scene> ApplicationHandler for App<S> {
                     MouseScrollDelta::PixelDelta(p) => (p.y / 40.0) as f32,
                 };
                 let (x, y) = self.cursor.unwrap_or((0.0, 0.0));
-                self.pointer(Pointer::Wheel { lines, x, y });
-                Ok(())
+                // A wheel notch may change what a scene must rebuild (Task #6 tessellates the
+                // sphere for the eye's distance), so the GPU must be done with the old
+                // resources, as for keys. Drags only change numbers and do not wait.
+                self.device.wait_idle().map(|()| self.pointer(Pointer::Wheel { lines, x, y }))
             }
             _ => Ok(()),
         };

@@ -64,7 +64,7 @@ pub struct Overlay {
     set: DescriptorSet,
     vertices: Vec<Buffer>,
     // What each frame slot's buffer holds now: its text and its vertex count.
-    written: Vec<(Vec<String>, u32)>,
+    written: Vec<(Vec<(usize, String)>, u32)>,
     atlas: FontAtlas,
     device: Arc<Device>,
 }
@@ -134,8 +134,36 @@ impl Overlay {
         })
     }
 
+    /// Splits lines wider than `width` pixels after their " · " and ", " separators, so a
+    /// small window shows every item rather than cutting them off. Each piece keeps the index
+    /// of the line it came from (its colour).
+    fn wrap(&self, lines: &[String], width: f32) -> Vec<(usize, String)> {
+        let room = width - 2.0 * (MARGIN + PADDING);
+        let mut out = Vec::new();
+        for (i, line) in lines.iter().enumerate() {
+            // Pieces that end with their separator ("stage b: the normal map, ").
+            let mut pieces = Vec::new();
+            let mut rest = line.as_str();
+            while let Some(at) = [" · ", ", "].iter().filter_map(|sep| rest.find(sep).map(|p| p + sep.len())).min() {
+                pieces.push(&rest[..at]);
+                rest = &rest[at..];
+            }
+            pieces.push(rest);
+            let mut current = String::new();
+            for piece in pieces {
+                if !current.is_empty() && self.atlas.text_width(format!("{current}{piece}").trim_end()) > room {
+                    out.push((i, current.trim_end().trim_end_matches(['·', ',']).trim_end().to_string()));
+                    current.clear();
+                }
+                current.push_str(piece);
+            }
+            out.push((i, current));
+        }
+        out
+    }
+
     /// The quads for `lines`: the box, then every glyph, clipped to [`MAX_QUADS`].
-    fn layout(&self, lines: &[String]) -> Vec<OverlayVertex> {
+    fn layout(&self, lines: &[(usize, String)]) -> Vec<OverlayVertex> {
         let a = &self.atlas;
         let (aw, ah) = (a.width as f32, a.height as f32);
         let mut out = Vec::new();
@@ -152,12 +180,12 @@ impl Overlay {
             );
             out.extend([tl, bl, br, tl, br, tr]);
         };
-        let width = lines.iter().map(|l| a.text_width(l)).fold(0.0, f32::max);
+        let width = lines.iter().map(|(_, l)| a.text_width(l)).fold(0.0, f32::max);
         let height = lines.len() as f32 * a.line_height as f32;
         // The box samples the solid block: coverage 1 everywhere inside it.
         let solid = [(a.solid[0] as f32 + 1.0) / aw, (a.solid[1] as f32 + 1.0) / ah];
         quad(MARGIN, MARGIN, MARGIN + width.ceil() + 2.0 * PADDING, MARGIN + height + 2.0 * PADDING, solid, solid, BOX);
-        for (row, line) in lines.iter().enumerate() {
+        for (row, (source, line)) in lines.iter().enumerate() {
             let top = MARGIN + PADDING + (row as u32 * a.line_height) as f32;
             let mut pen = MARGIN + PADDING;
             for c in line.chars() {
@@ -169,7 +197,7 @@ impl Overlay {
                     let [gx, gy, gw, gh] = g.rect.map(|v| v as f32);
                     let uv0 = [gx / aw, gy / ah];
                     let uv1 = [(gx + gw) / aw, (gy + gh) / ah];
-                    quad(x, y, x + gw, y + gh, uv0, uv1, TEXT[row.min(1)]);
+                    quad(x, y, x + gw, y + gh, uv0, uv1, TEXT[(*source).min(1)]);
                 }
                 pen += g.advance;
             }
@@ -187,13 +215,14 @@ impl Overlay {
         slot: usize,
         lines: &[String],
     ) -> Result<()> {
+        let (w, h) = target.size();
+        let lines = self.wrap(lines, w as f32);
         if self.written[slot].0 != lines {
-            let vertices = self.layout(lines);
+            let vertices = self.layout(&lines);
             self.vertices[slot].write(0, bytemuck::cast_slice(&vertices))?;
-            self.written[slot] = (lines.to_vec(), vertices.len() as u32);
+            self.written[slot] = (lines, vertices.len() as u32);
         }
         let count = self.written[slot].1;
-        let (w, h) = target.size();
         let push = Push { target_size: [w as f32, h as f32] };
         target.record_pass(cmd, Load::Keep, |cmd| {
             self.pipeline.bind(cmd, Some(self.set.set));
