@@ -447,6 +447,16 @@ impl Scene for MipmapScene {
         self.rebuild()
     }
 
+    fn picture(&self) -> Option<usize> {
+        match (self.mode, self.mips, self.tint) {
+            (1, false, false) => Some(0),
+            (m, true, false) => Some(m),
+            (2, true, true) => Some(5),
+            (4, true, true) => Some(6),
+            _ => None,
+        }
+    }
+
     fn animates(&self) -> bool {
         true
     }

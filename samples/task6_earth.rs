@@ -41,7 +41,16 @@
 //! `parvo::scenes::earth` (`engine/scenes/earth.rs`): the normal-mapping report and the tests
 //! draw the same scene. The normal map is made by `parvo::shading::normal_map`.
 //!
+//! **In a window.** `--window` shows the Earth live ([`EarthScene`], which also draws the
+//! PNGs): drag to turn it, drag with the right button to move the sun, the wheel to come
+//! closer; `a`, `b`, `c` pick the stage (stage a shows its two spheres side by side), `f`
+//! steps through the five tangent frames, `m` switches the mipmaps. Turning the globe shows
+//! what a still cannot: the relief stays lit from the sun's side wherever it goes with the
+//! analytic frame, and swims with the slide's.
+//!
 //! **Try this.**
+//! * `--window`, then `f` until the frame is `slide`, and turn the Earth: the relief's light
+//!   side jumps from place to place.
 //! * `--frame slide`: the mountains are lit from the wrong side, differently in each place;
 //!   look at the Zagros and Caucasus near (35° N, 45° E), where the slide's frame is NaN.
 //! * `--sun-lon 150 --sun-lat 20`: light from the east; the relief flips its shading.
@@ -52,14 +61,21 @@
 //!   centre, and the bilinear filter reads only four of them).
 
 use std::process::ExitCode;
+use std::sync::Arc;
 
-use clap::Parser;
+use parvo::geometry::orbit::Orbit;
 use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
-use parvo::lesson::{self, CommonArgs};
-use parvo::scenes::earth::{load_textures, render_stage, render_stage_a, EarthView, Output};
+use parvo::lesson::{self, CommonArgs, WindowArgs};
+use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::earth::{load_textures, render_stage_a, EarthPass, EarthTextures, EarthView, Output, STAGE_A_LOOK};
+use parvo::scenes::sphere_pass::SpherePass;
+use parvo::shading::tangent_frames::TangentFrame;
+use parvo::vulkan::commands::set_viewport;
+use parvo::vulkan::offscreen::Load;
+use parvo::{vk, Device, Result};
 
 /// Command-line options (every one has a default: `make run` passes none).
-#[derive(Parser, Clone, Debug)]
+#[derive(clap::Parser, Clone, Debug)]
 #[command(about = "Task #6: the Earth with a normal map, in the slide's three steps")]
 struct Args {
     /// Device and output folder.
@@ -68,45 +84,268 @@ struct Args {
     /// What is drawn: size, view, sun, relief, tangent frame.
     #[command(flatten)]
     view: EarthView,
+    #[command(flatten)]
+    window: WindowArgs,
+}
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("a/b/c", "stage a (per-vertex | per-pixel lighting), b (the normal map), c (the Earth)"),
+    ("f", "next tangent frame: slide, stable_onb, analytic, mikktspace, derivatives"),
+    ("m", "mipmaps on/off"),
+    ("r", "back to the starting view and sun"),
+    ("drag", "turn the Earth"),
+    ("right drag", "move the sun"),
+    ("wheel", "closer / further"),
+];
+
+/// The stage pictures, the Earth first; `←`/`→` steps through them.
+const PICTURES: [&str; 3] = ["task6_earth_c_earth", "task6_earth_a_lighting", "task6_earth_b_normal_map"];
+
+/// The slide's three steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// Per-vertex against per-pixel lighting, side by side.
+    A,
+    /// The relief from the normal map, grey.
+    B,
+    /// The Earth: colour, relief and the ocean highlight.
+    C,
+}
+
+/// Task #6 as one scene: the stage, the tangent frame, mipmaps, the view and the sun. The
+/// PNGs and the window are both drawn from it.
+struct EarthScene {
+    /// The command line's view (`r` returns to it).
+    start: EarthView,
+    /// The view now; its size is the size of the panel being drawn.
+    view: EarthView,
+    orbit: Orbit,
+    stage: Stage,
+    textures: EarthTextures,
+    per_vertex: EarthPass,
+    per_pixel: EarthPass,
+    /// Stage b or c in the current tangent frame.
+    earth: EarthPass,
+    size: (u32, u32),
+    device: Arc<Device>,
+}
+
+/// Degrees the sun moves per pixel of right-button drag.
+const SUN_DEGREES_PER_PIXEL: f64 = 0.3;
+
+impl EarthScene {
+    /// Loads the textures and builds the passes for `view`, showing stage c.
+    fn new(device: &Arc<Device>, view: &EarthView) -> Result<Self> {
+        let textures = load_textures(device, view)?;
+        let coarse = view.lighting_segments;
+        let per_vertex = EarthPass::diffuse(device, view, coarse, true, STAGE_A_LOOK)?;
+        let per_pixel = EarthPass::diffuse(device, view, coarse, false, STAGE_A_LOOK)?;
+        let earth = EarthPass::stage(device, view, &textures, view.frame, Output::Earth)?;
+        Ok(EarthScene {
+            start: view.clone(),
+            view: view.clone(),
+            orbit: Self::orbit_of(view),
+            stage: Stage::C,
+            textures,
+            per_vertex,
+            per_pixel,
+            earth,
+            size: (view.width, view.height),
+            device: device.clone(),
+        })
+    }
+
+    /// Dragging turns the globe: the longitude at the centre is the orbit's yaw, the latitude
+    /// its pitch, the eye's distance its distance (1.2 to 10 Earth radii).
+    fn orbit_of(view: &EarthView) -> Orbit {
+        Orbit::new(view.view_lon, view.view_lat, view.distance, (1.2, 10.0))
+    }
+
+    /// Rebuilds the stage b/c pass for the current stage, frame and mipmap setting.
+    fn rebuild(&mut self) -> Result<()> {
+        let output = if self.stage == Stage::B { Output::Relief } else { Output::Earth };
+        self.earth = EarthPass::stage(&self.device, &self.view, &self.textures, self.view.frame, output)?;
+        Ok(())
+    }
+
+    /// The view for a panel of `width`×`height` pixels.
+    fn panel(&self, width: u32, height: u32) -> EarthView {
+        EarthView {
+            width,
+            height,
+            view_lon: self.orbit.yaw_deg,
+            view_lat: self.orbit.pitch_deg,
+            distance: self.orbit.distance,
+            ..self.view.clone()
+        }
+    }
+}
+
+impl Scene for EarthScene {
+    fn name(&self) -> &str {
+        "task6_earth"
+    }
+
+    fn status(&self) -> String {
+        let stage = match self.stage {
+            Stage::A => "stage a: per-vertex | per-pixel lighting".to_string(),
+            Stage::B => format!("stage b: the normal map, {} frame", self.view.frame.name()),
+            Stage::C => format!("stage c: the Earth, {} frame", self.view.frame.name()),
+        };
+        format!("{stage}, mipmaps {}", if self.view.mipmaps { "on" } else { "off" })
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Char('a') => self.stage = Stage::A,
+            Key::Char('b') => self.stage = Stage::B,
+            Key::Char('c') => self.stage = Stage::C,
+            Key::Char('f') => {
+                let all = TangentFrame::ALL;
+                let i = all.iter().position(|&f| f == self.view.frame).unwrap_or(0);
+                self.view.frame = all[(i + 1) % all.len()];
+            }
+            Key::Char('m') => self.view.mipmaps = !self.view.mipmaps,
+            Key::Char('r') => {
+                let size = (self.view.width, self.view.height);
+                self.view = EarthView { width: size.0, height: size.1, ..self.start.clone() };
+                self.orbit = Self::orbit_of(&self.start);
+            }
+            _ => return Ok(false),
+        }
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        match input {
+            // The sun follows the pointer: right is east, up is north.
+            Pointer::Drag { button: Button::Right, dx, dy, .. } => {
+                self.view.sun_lon += f64::from(dx) * SUN_DEGREES_PER_PIXEL;
+                self.view.sun_lat = (self.view.sun_lat - f64::from(dy) * SUN_DEGREES_PER_PIXEL).clamp(-90.0, 90.0);
+                true
+            }
+            Pointer::Wheel { .. } => {
+                let changed = self.orbit.pointer(input);
+                // A closer eye needs a finer sphere to keep the silhouette round (the window
+                // waits for the GPU before wheel input, so the buffers may be replaced).
+                let panel = self.panel(self.size.0, self.size.1);
+                changed && self.earth.retessellate(&panel).is_ok()
+            }
+            _ => self.orbit.pointer(input),
+        }
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        self.stage = [Stage::C, Stage::A, Stage::B][index.min(2)];
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        Some(match self.stage {
+            Stage::C => 0,
+            Stage::A => 1,
+            Stage::B => 2,
+        })
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: vk::Format::R8G8B8A8_SRGB, depth: false }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        // The sphere's tessellation follows the picture's height (half a pixel of silhouette).
+        let panel = self.panel(width, height);
+        self.earth.retessellate(&panel)
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let (w, h) = frame.target.size();
+        let clear = Load::Clear(SpherePass::clear_colour(self.earth.format));
+        if self.stage == Stage::A {
+            // Two panels in one pass, as the PNG puts two images side by side.
+            let left =
+                vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: vk::Extent2D { width: w / 2, height: h } };
+            let right = vk::Rect2D {
+                offset: vk::Offset2D { x: (w / 2) as i32, y: 0 },
+                extent: vk::Extent2D { width: w - w / 2, height: h },
+            };
+            self.per_vertex.update(frame.cmd, &self.panel(w / 2, h));
+            self.per_pixel.update(frame.cmd, &self.panel(w - w / 2, h));
+            let device = &self.device;
+            let (pv, pp) = (&self.per_vertex, &self.per_pixel);
+            return frame.target.record_pass(frame.cmd, clear, |cmd| {
+                set_viewport(device, cmd, left);
+                pv.draw(cmd);
+                set_viewport(device, cmd, right);
+                pp.draw(cmd);
+                Ok(())
+            });
+        }
+        self.earth.update(frame.cmd, &self.panel(w, h));
+        let earth = &self.earth;
+        frame.target.record_pass(frame.cmd, clear, |cmd| {
+            earth.draw(cmd);
+            Ok(())
+        })
+    }
+}
+
+/// The headless lesson: the three stage pictures and the normal map, as PNGs.
+fn run(args: Args) -> Result<()> {
+    let opts = &args.view;
+    let device = args.common.open_device()?;
+    let segments = opts.earth_segments()?;
+    let radius_px = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), f64::from(opts.height));
+    println!(
+        "Earth sphere: {segments} segments, {} triangles; on-screen radius {radius_px:.0} px, silhouette error {:.2} px",
+        SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count(),
+        sphere::silhouette_error_px(segments, opts.distance, opts.fov.to_radians(), f64::from(opts.height))
+    );
+    let mut scene = EarthScene::new(&device, opts)?;
+    let textures = &scene.textures;
+    println!(
+        "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
+        textures.normal_map.width,
+        textures.normal_map.height,
+        opts.exaggeration,
+        textures.normal_map.mean_blue()
+    );
+    println!(
+        "mip chains of the normal map, colour and water mask built on the CPU in {:.0} ms{}",
+        textures.mip_ms,
+        if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
+    );
+    lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
+    println!("tangent frame: {}", opts.frame.name());
+    // Stage a: two pictures of the given size side by side. The window draws them as two
+    // viewports of one pass instead; the two agree but for float rounding of the shifted
+    // viewport (measured at 256×256: 7 of 131,072 pixels one level apart).
+    lesson::save_png(&args.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, opts)?)?;
+    // Stages b and c: exactly what the window draws.
+    for index in [2, 0] {
+        scene.show_picture(index)?;
+        let image = render_headless(&device, &mut scene, (opts.width, opts.height), args.window.time)?;
+        lesson::save_png(&args.common.out.join(format!("{}.png", PICTURES[index])), &image)?;
+    }
+    drop(scene);
+    lesson::finish(&device)
 }
 
 fn main() -> ExitCode {
-    lesson::main(|| {
-        let args = Args::parse();
-        let opts = &args.view;
-        let device = args.common.open_device()?;
-        let segments = opts.earth_segments()?;
-        let radius_px = sphere::projected_radius_px(1.0, opts.distance, opts.fov.to_radians(), f64::from(opts.height));
-        println!(
-            "Earth sphere: {segments} segments, {} triangles; on-screen radius {radius_px:.0} px, silhouette error {:.2} px",
-            SphereMesh::new(segments, VertexLayout::POSITION_NORMAL)?.triangle_count(),
-            sphere::silhouette_error_px(segments, opts.distance, opts.fov.to_radians(), f64::from(opts.height))
-        );
-
-        lesson::save_png(&args.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, opts)?)?;
-
-        let textures = load_textures(&device, opts)?;
-        println!(
-            "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
-            textures.normal_map.width,
-            textures.normal_map.height,
-            opts.exaggeration,
-            textures.normal_map.mean_blue()
-        );
-        println!(
-            "mip chains of the normal map, colour and water mask built on the CPU in {:.0} ms{}",
-            textures.mip_ms,
-            if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
-        );
-        lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
-        println!("tangent frame: {}", opts.frame.name());
-        let b = render_stage(&device, opts, &textures, Output::Relief)?;
-        lesson::save_png(&args.common.out.join("task6_earth_b_normal_map.png"), &b)?;
-        let c = render_stage(&device, opts, &textures, Output::Earth)?;
-        lesson::save_png(&args.common.out.join("task6_earth_c_earth.png"), &c)?;
-        drop(textures);
-        lesson::finish(&device)
-    })
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common, view) = (args.window.clone(), args.common.clone(), args.view.clone());
+    lesson::run(window, common, (view.width, view.height), |device| EarthScene::new(device, &view), || run(args))
 }
 
 #[cfg(test)]
@@ -119,7 +358,7 @@ mod tests {
     use parvo::geometry::sphere::{self, SphereMesh, VertexLayout};
     use parvo::measure::normal_truth;
     use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
-    use parvo::scenes::earth::{render_diffuse, render_normals, ASSETS};
+    use parvo::scenes::earth::{render_diffuse, render_normals, render_stage, ASSETS};
     use parvo::shading::normal_map::uv_to_lat_lon;
     use parvo::shading::tangent_frames::TangentFrame;
     use parvo::vk;
@@ -141,12 +380,17 @@ mod tests {
         let device = lavapipe();
         let opts = small(256, 256);
         check_screenshot("task6_earth_a_lighting", &render_stage_a(&device, &opts).unwrap(), T);
-        let textures = load_textures(&device, &opts).unwrap();
-        let b = render_stage(&device, &opts, &textures, Output::Relief).unwrap();
-        check_screenshot("task6_earth_b_normal_map", &b, T);
-        let c = render_stage(&device, &opts, &textures, Output::Earth).unwrap();
-        check_screenshot("task6_earth_c_earth", &c, T);
-        drop(textures);
+        // Stages b and c as the lesson writes them and the window shows them: the scene.
+        let mut scene = EarthScene::new(&device, &opts).unwrap();
+        scene.show_picture(2).unwrap();
+        check_screenshot(
+            "task6_earth_b_normal_map",
+            &render_headless(&device, &mut scene, (256, 256), 0.0).unwrap(),
+            T,
+        );
+        scene.show_picture(0).unwrap();
+        check_screenshot("task6_earth_c_earth", &render_headless(&device, &mut scene, (256, 256), 0.0).unwrap(), T);
+        drop(scene);
         assert_clean(&device);
     }
 

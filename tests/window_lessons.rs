@@ -229,3 +229,50 @@ fn window_without_a_display_says_how_to_get_one() {
     assert_eq!(out.status.code(), Some(1), "exit status; stderr: {stderr}");
     assert!(stderr.contains("--window needs a display") && stderr.contains("xvfb-run"), "{stderr}");
 }
+
+#[test]
+fn task6_window_follows_keys_pictures_and_resizes() {
+    let out = scratch("task6");
+    let frame2 = out.join("mikktspace");
+    let size = ["--width", "128", "--height", "128"];
+    headless("task6_earth", &size, &out);
+    let mut with_frame = size.to_vec();
+    with_frame.extend_from_slice(&["--frame", "mikktspace"]);
+    headless("task6_earth", &with_frame, &frame2);
+    let (a, b, c) = (
+        png(&out, "task6_earth_a_lighting.png"),
+        png(&out, "task6_earth_b_normal_map.png"),
+        png(&out, "task6_earth_c_earth.png"),
+    );
+    let (b2, c2) = (png(&frame2, "task6_earth_b_normal_map.png"), png(&frame2, "task6_earth_c_earth.png"));
+    assert!(flip_mean(&b, &c) > 0.05, "stage b and c differ");
+
+    let x = Xvfb::start();
+    let out_arg = out.to_string_lossy().into_owned();
+    let mut args = vec!["--window", "--paused", "--no-overlay", "--out", &out_arg];
+    args.extend_from_slice(&size);
+    let mut w = WindowedLesson::start(&x, &lesson("task6_earth"), &args);
+    w.wait_for("status: stage c: the Earth, analytic frame", PATIENCE);
+    assert_shows("task6-start", &x.settled_capture(w.window, Duration::from_secs(10)), &c);
+    assert_shows("task6-b", &press(&x, &mut w, "b", "stage b: the normal map, analytic frame"), &b);
+    assert_shows("task6-f", &press(&x, &mut w, "f", "stage b: the normal map, mikktspace frame"), &b2);
+    // → from picture 3 (stage b) wraps round to picture 1, the Earth.
+    assert_shows("task6-right", &press(&x, &mut w, "Right", "stage c: the Earth, mikktspace frame"), &c2);
+    // Stage a is two panels: a window twice as wide shows the PNG's two images. The window
+    // draws them as two viewports of one pass, the PNG as two images: a handful of pixels
+    // differ by one level (float rounding of the shifted viewport), well inside SAME_PICTURE.
+    x.resize(w.window, 256, 128);
+    x.key(w.window, "f");
+    w.wait_for("status: stage c: the Earth, derivatives frame", PATIENCE);
+    x.key(w.window, "a");
+    w.wait_for("status: stage a", PATIENCE);
+    let capture = x.settled_capture(w.window, Duration::from_secs(10));
+    assert_shows("task6-a", &capture, &a);
+    resize_storm(&x, &w, (180, 140));
+    close_and_check(&x, w);
+}
+
+#[test]
+fn task6_thousand_frames_make_nothing_and_keep_memory() {
+    thousand_frames("task6_earth", &[]);
+}
