@@ -170,7 +170,7 @@ fn frame_report(stdout: &str) -> (u64, u64, f64, f64) {
 /// frame, no message, no memory growth.
 fn thousand_frames(name: &str, extra: &[&str]) {
     let x = Xvfb::start();
-    let mut args = vec!["--window", "--frames", "1000", "--size", "128x96"];
+    let mut args = vec!["--window", "--frames", "1000", "--window-size", "128x96"];
     args.extend_from_slice(extra);
     let w = WindowedLesson::start(&x, &lesson(name), &args);
     let (status, stdout, lines) = w.wait_exit(Duration::from_secs(300));
@@ -275,4 +275,40 @@ fn task6_window_follows_keys_pictures_and_resizes() {
 #[test]
 fn task6_thousand_frames_make_nothing_and_keep_memory() {
     thousand_frames("task6_earth", &[]);
+}
+
+/// The window of `name` started with `args` (paused, no overlay) shows `picture`, the PNG the
+/// lesson writes headless with the same `args`; returns the running lesson for more checks.
+fn window_matches_headless(x: &Xvfb, name: &str, args: &[&str], picture: &str, status: &str) -> WindowedLesson {
+    let out = scratch(name);
+    headless(name, args, &out);
+    let expected = png(&out, picture);
+    let mut window_args = vec!["--window", "--paused", "--no-overlay"];
+    window_args.extend_from_slice(args);
+    let mut w = WindowedLesson::start(x, &lesson(name), &window_args);
+    w.wait_for(&format!("status: {status}"), PATIENCE);
+    assert_shows(name, &x.settled_capture(w.window, Duration::from_secs(10)), &expected);
+    w
+}
+
+#[test]
+fn lesson01_window_matches_headless_and_zooms() {
+    let x = Xvfb::start();
+    let mut w =
+        window_matches_headless(&x, "01_texture_quad", &["--size", "128"], "01_texture_quad.png", "01_texture_quad:");
+    let out = scratch("01-linear");
+    headless("01_texture_quad", &["--size", "128", "--filter", "linear"], &out);
+    assert_shows(
+        "01-f",
+        &press(&x, &mut w, "f", "01_texture_quad: the slide's UVs, Linear"),
+        &png(&out, "01_texture_quad.png"),
+    );
+    // The wheel zooms into the texture around the pointer: the picture changes, the status says so.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "40", "40", "click", "4"]);
+    // (One notch zooms by 1.2; X servers may report a notch as one or two wheel events.)
+    let zoomed = w.wait_for("filtering, zoom", PATIENCE);
+    assert!(!zoomed.ends_with("zoom 1.0×"), "{zoomed}");
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "zooming changes the picture");
+    close_and_check(&x, w);
 }

@@ -33,8 +33,9 @@ pub struct WindowArgs {
     #[arg(long, value_enum, requires = "window")]
     pub present_mode: Option<PresentModeArg>,
     /// Window size in pixels, WIDTHxHEIGHT (default: the size of the lesson's picture).
+    /// (Not `--size`: several lessons use that name for their picture's size.)
     #[arg(long, value_name = "WxH", requires = "window", value_parser = parse_size)]
-    pub size: Option<(u32, u32)>,
+    pub window_size: Option<(u32, u32)>,
     /// Animation time in seconds: of the pictures written headless, or at the window's start.
     /// A window capture at frame N of `--frames` matches the headless picture at N/60.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0, value_parser = parse_time)]
@@ -57,7 +58,7 @@ pub enum PresentModeArg {
     Immediate,
 }
 
-/// The window sizes `--size` accepts (as `OffscreenTarget`'s limit, and at least one glyph row
+/// The window sizes `--window-size` accepts (as `OffscreenTarget`'s limit, and at least one glyph row
 /// of the overlay).
 const SIZE_RANGE: std::ops::RangeInclusive<u32> = 16..=8192;
 
@@ -121,7 +122,7 @@ fn open<S: Scene>(
         PresentModeArg::Immediate => PresentMode::Immediate,
     });
     let options = crate::window::WindowOptions {
-        size: window.size.unwrap_or(picture_size),
+        size: window.window_size.unwrap_or(picture_size),
         frames: window.frames,
         overlay: !window.no_overlay,
         present_mode,
