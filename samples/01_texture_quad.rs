@@ -31,6 +31,11 @@
 //! clip-space y = −1 is the *top*; the same vertex data shows the picture upright. Vulkan also
 //! has no quads: the four vertices become two triangles through an index buffer.
 //!
+//! ## In a window
+//! `--window` shows the quad live: drag moves the texture on the quad and the wheel zooms
+//! into it down to single texels (watch `f` switch nearest and linear at a texel's edge);
+//! `↑`/`↓` rotate and `+`/`-` scale the UV matrix; `←`/`→` step through the three pictures.
+//!
 //! ## Try this
 //! - `--rotate 90 --scale 1` and check which corner the white cell moves to.
 //! - `--scale 4` to tile the texture 4×4 times; `--scale 0.5` to zoom into its centre.
@@ -39,20 +44,24 @@
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
 use glam::{Mat3, Vec2};
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::geometry::pan_zoom::PanZoom;
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
+use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::vulkan::commands::draw_indexed;
+use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
 use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Lesson 01: the slide's textured quad, a UV transform, and a 1:1 texel-to-pixel copy.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 01: texture coordinates, pixels and texels")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// UV scale: 2 repeats the texture twice across the quad.
     #[arg(long, default_value_t = 2.0)]
     scale: f32,
@@ -68,7 +77,7 @@ struct Args {
 }
 
 /// The sampler's filter, as `--filter` names it.
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Filter {
     /// The texel whose square holds the sample point.
     Nearest,
@@ -120,10 +129,76 @@ fn uv_transform(scale: f32, rotate_deg: f32, shift: Vec2) -> Mat3 {
         * Mat3::from_translation(-centre)
 }
 
+/// The lesson's draw: the vertex data with its UVs, the sampler, the descriptor that hands
+/// texture and sampler to the shader, and the pipeline; the UV matrix is given per draw.
+/// Everything this lesson is about is here.
+struct TexturedQuad {
+    pipeline: GraphicsPipeline,
+    // The set keeps the texture and the sampler alive.
+    set: DescriptorSet,
+    vertices: Buffer,
+    indices: Buffer,
+    device: Arc<Device>,
+}
+
+/// UNORM everywhere: texel bytes pass through unchanged, so the 1:1 copy can be exact.
+/// (Colour-correct sRGB textures come in the sampling lessons.)
+const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+impl TexturedQuad {
+    /// Uploads `texture` and `quad` and builds the sampler, descriptor set and pipeline.
+    fn new(device: &Arc<Device>, texture: &image::RgbaImage, sampler: SamplerDesc, quad: &[Vertex; 4]) -> Result<Self> {
+        let tex = texture::upload_rgba8(device, "lesson 01 texture", texture, FORMAT)?;
+        let sampler = Sampler::new(device, "lesson 01 sampler", sampler)?;
+        let vertices = Buffer::with_data(device, "quad vertices", vk::BufferUsageFlags::VERTEX_BUFFER, quad)?;
+        let indices = Buffer::with_data(device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &QUAD_INDICES)?;
+        let set = DescriptorSet::new(device, "lesson 01 set", &[Binding::fragment_texture(&tex, &sampler)])?;
+
+        // The vertex layout lists exactly what the vertex shader reads: position and uv.
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<Vertex>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        let attributes = [
+            vk::VertexInputAttributeDescription {
+                location: 0,
+                binding: 0,
+                format: vk::Format::R32G32_SFLOAT,
+                offset: 0,
+            },
+            vk::VertexInputAttributeDescription {
+                location: 1,
+                binding: 0,
+                format: vk::Format::R32G32_SFLOAT,
+                offset: 8,
+            },
+        ];
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                set_layouts: &[set.layout],
+                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                ..GraphicsDesc::new("textured quad", shaders::TEXTURE_QUAD_VERT, shaders::TEXTURE_QUAD_FRAG, FORMAT)
+            },
+        )?;
+        Ok(TexturedQuad { pipeline, set, vertices, indices, device: device.clone() })
+    }
+
+    /// Binds, pushes the UV matrix and draws, inside a pass.
+    fn draw(&self, cmd: vk::CommandBuffer, uv_matrix: Mat3) {
+        self.pipeline.bind(cmd, Some(self.set.set));
+        self.pipeline.push(cmd, &Push::new(uv_matrix));
+        draw_indexed(&self.device, cmd, &self.vertices, &self.indices, QUAD_INDICES.len() as u32);
+    }
+}
+
+/// The background around the quad: mid grey.
+const BACKGROUND: [f32; 4] = [0.25, 0.25, 0.25, 1.0];
+
 /// Draws `quad` textured with `texture` through `sampler` into a `width`×`height` image.
-///
-/// Everything this lesson is about is here: the vertex data with its UVs, the sampler, the
-/// descriptor that hands texture and sampler to the shader, and the UV matrix.
 fn render(
     device: &Arc<Device>,
     texture: &image::RgbaImage,
@@ -132,45 +207,14 @@ fn render(
     uv_matrix: Mat3,
     (width, height): (u32, u32),
 ) -> Result<image::RgbaImage> {
-    // UNORM everywhere: texel bytes pass through unchanged, so the 1:1 copy can be exact.
-    // (Colour-correct sRGB textures come in the sampling lessons.)
-    let format = vk::Format::R8G8B8A8_UNORM;
-    let tex = texture::upload_rgba8(device, "lesson 01 texture", texture, format)?;
-    let sampler = Sampler::new(device, "lesson 01 sampler", sampler)?;
-    let vertices = Buffer::with_data(device, "quad vertices", vk::BufferUsageFlags::VERTEX_BUFFER, quad)?;
-    let indices = Buffer::with_data(device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &QUAD_INDICES)?;
-    let set = DescriptorSet::new(device, "lesson 01 set", &[Binding::fragment_texture(&tex, &sampler)])?;
-
-    // The vertex layout lists exactly what the vertex shader reads: position and uv.
-    let bindings = [vk::VertexInputBindingDescription {
-        binding: 0,
-        stride: std::mem::size_of::<Vertex>() as u32,
-        input_rate: vk::VertexInputRate::VERTEX,
-    }];
-    let attributes = [
-        vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 0 },
-        vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 8 },
-    ];
-    let pipeline = GraphicsPipeline::new(
-        device,
-        &GraphicsDesc {
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
-            set_layouts: &[set.layout],
-            push_constant_bytes: std::mem::size_of::<Push>() as u32,
-            ..GraphicsDesc::new("textured quad", shaders::TEXTURE_QUAD_VERT, shaders::TEXTURE_QUAD_FRAG, format)
-        },
-    )?;
-
-    let target = OffscreenTarget::new(device, "lesson 01 target", width, height, format, false)?;
-    let gpu_ms = target.render("draw quad", [0.25, 0.25, 0.25, 1.0], |cmd| {
-        pipeline.bind(cmd, Some(set.set));
-        pipeline.push(cmd, &Push::new(uv_matrix));
-        draw_indexed(device, cmd, &vertices, &indices, QUAD_INDICES.len() as u32);
+    let draw = TexturedQuad::new(device, texture, sampler, quad)?;
+    let target = OffscreenTarget::new(device, "lesson 01 target", width, height, FORMAT, false)?;
+    let gpu_ms = target.render("draw quad", BACKGROUND, |cmd| {
+        draw.draw(cmd, uv_matrix);
         Ok(())
     })?;
     // GPU timestamps around the pass; the first draw also pays lavapipe's shader JIT.
-    println!("drew {width}x{height} in {gpu_ms:.3} GPU ms");
+    eprintln!("drew {width}x{height} in {gpu_ms:.3} GPU ms");
     target.read_rgba8()
 }
 
@@ -204,24 +248,201 @@ fn render_one_to_one(
     render(device, texture, sampler, &slide_quad(1.0), Mat3::IDENTITY, texture.dimensions())
 }
 
-fn run(args: Args) -> Result<()> {
-    let device = args.common.open_device()?;
-    let out = &args.common.out;
-    let sampler = match args.filter {
+/// The lesson's three pictures, in the order `←`/`→` steps through them.
+const PICTURES: [&str; 3] = ["01_texture_quad", "01_texture_quad_transformed", "01_texture_quad_1to1"];
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("f", "nearest / linear filtering"),
+    ("↑/↓", "rotate the UVs by ±15°"),
+    ("+/-", "scale the UVs by 1.25 (more or fewer repeats)"),
+    ("r", "back to the picture's own UVs and view"),
+    ("drag", "move the texture on the quad"),
+    ("wheel", "zoom into the texture, down to single texels"),
+];
+
+/// The quad of picture `index`: the slide's at 80 % of the target, or filling it (1:1).
+fn picture_quad(index: usize) -> [Vertex; 4] {
+    slide_quad(if index == 2 { 1.0 } else { 0.8 })
+}
+
+/// The lesson as one scene: which picture, its filter and UV matrix, and a pan/zoom view of
+/// the texture (applied before the lesson's UV matrix, so zooming inspects its texels).
+struct QuadScene {
+    args: (f32, f32, Filter),
+    picture: usize,
+    filter: Filter,
+    scale: f32,
+    rotate: f32,
+    quad: TexturedQuad,
+    view: PanZoom,
+    size: (u32, u32),
+    device: Arc<Device>,
+}
+
+impl QuadScene {
+    fn new(device: &Arc<Device>, scale: f32, rotate: f32, filter: Filter) -> Result<Self> {
+        let quad = TexturedQuad::new(device, &orientation_texture(), sampler_desc(filter), &picture_quad(0))?;
+        let view = PanZoom::new(64.0, [0.0, 0.0, 1.0, 1.0]);
+        let mut scene = QuadScene {
+            args: (scale, rotate, filter),
+            picture: 0,
+            filter,
+            scale,
+            rotate,
+            quad,
+            view,
+            size: (1, 1),
+            device: device.clone(),
+        };
+        scene.show_picture(0)?;
+        Ok(scene)
+    }
+
+    /// The texture of the current picture.
+    fn texture(&self) -> image::RgbaImage {
+        if self.picture == 2 {
+            noise_texture(253, 131)
+        } else {
+            orientation_texture()
+        }
+    }
+
+    /// The UV matrix of the current picture and setting.
+    fn uv_matrix(&self) -> Mat3 {
+        match self.picture {
+            0 => Mat3::IDENTITY,
+            1 => uv_transform(self.scale, self.rotate, Vec2::new(0.1, 0.0)),
+            _ => Mat3::IDENTITY,
+        }
+    }
+
+    /// Points the pan/zoom view at the quad: it acts on the quad's own coordinates (0…1
+    /// across it), which cover the middle 80 % of the target, or all of it for the 1:1 picture.
+    fn fit_view(&mut self) {
+        let f = if self.picture == 2 { 1.0 } else { 0.8 };
+        let (w, h) = (f64::from(self.size.0), f64::from(self.size.1));
+        let texels = if self.picture == 2 { 253.0 } else { 64.0 };
+        self.view.set_view([w * (1.0 - f) / 2.0, h * (1.0 - f) / 2.0, w * f, h * f], texels);
+    }
+
+    fn rebuild(&mut self) -> Result<()> {
+        self.fit_view();
+        // The 1:1 picture reads texel centres exactly: always nearest, as the lesson draws it.
+        let filter = if self.picture == 2 { Filter::Nearest } else { self.filter };
+        self.quad =
+            TexturedQuad::new(&self.device, &self.texture(), sampler_desc(filter), &picture_quad(self.picture))?;
+        Ok(())
+    }
+}
+
+/// The lesson's sampler for `filter`. REPEAT: coordinates outside [0, 1] wrap around, so a UV
+/// scale of 2 tiles the texture.
+fn sampler_desc(filter: Filter) -> SamplerDesc {
+    match filter {
         Filter::Nearest => SamplerDesc::NEAREST,
         Filter::Linear => SamplerDesc::LINEAR,
     }
-    // REPEAT: coordinates outside [0, 1] wrap around, so a UV scale of 2 tiles the texture.
-    .with_address(vk::SamplerAddressMode::REPEAT);
+    .with_address(vk::SamplerAddressMode::REPEAT)
+}
+
+impl Scene for QuadScene {
+    fn name(&self) -> &str {
+        "01_texture_quad"
+    }
+
+    fn status(&self) -> String {
+        let filter = if self.picture == 2 { Filter::Nearest } else { self.filter };
+        let uvs = if self.picture == 1 {
+            format!("UVs scaled {:.2}, rotated {:.0}°", self.scale, self.rotate)
+        } else {
+            "the slide's UVs".to_string()
+        };
+        format!("{}: {uvs}, {filter:?} filtering, zoom {:.1}×", PICTURES[self.picture], self.view.zoom)
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Char('f') => {
+                self.filter = if self.filter == Filter::Nearest { Filter::Linear } else { Filter::Nearest };
+                self.rebuild()?;
+            }
+            // The UV matrix belongs to the transformed picture: these keys switch to it.
+            Key::Up | Key::Down | Key::Plus | Key::Minus if self.picture != 1 => {
+                self.picture = 1;
+                self.rebuild()?;
+                return self.key(key);
+            }
+            Key::Up => self.rotate += 15.0,
+            Key::Down => self.rotate -= 15.0,
+            Key::Plus => self.scale *= 1.25,
+            Key::Minus => self.scale /= 1.25,
+            Key::Char('r') => {
+                (self.scale, self.rotate, self.filter) = self.args;
+                self.view.reset();
+                self.rebuild()?;
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        self.view.pointer(input)
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        self.picture = index.min(2);
+        (self.scale, self.rotate, self.filter) = self.args;
+        self.view.reset();
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        let own = (self.scale, self.rotate, self.filter) == self.args && self.view.is_identity();
+        own.then_some(self.picture)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: FORMAT, depth: false }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        self.fit_view();
+        Ok(())
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        // The view's zoom applies to the quad's coordinates first, then the lesson's matrix.
+        let m = self.uv_matrix() * self.view.matrix();
+        let quad = &self.quad;
+        frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
+            quad.draw(cmd, m);
+            Ok(())
+        })
+    }
+}
+
+fn run(args: Args) -> Result<()> {
+    let device = args.common.open_device()?;
+    let out = &args.common.out;
     let size = (args.size, args.size);
-    let tex = orientation_texture();
-
-    let plain = render(&device, &tex, sampler, &slide_quad(0.8), Mat3::IDENTITY, size)?;
-    save_png(&out.join("01_texture_quad.png"), &plain)?;
-
-    let m = uv_transform(args.scale, args.rotate, Vec2::new(0.1, 0.0));
-    let transformed = render(&device, &tex, sampler, &slide_quad(0.8), m, size)?;
-    save_png(&out.join("01_texture_quad_transformed.png"), &transformed)?;
+    // The two quad pictures, drawn by the scene the window shows.
+    let mut scene = QuadScene::new(&device, args.scale, args.rotate, args.filter)?;
+    for index in [0, 1] {
+        scene.show_picture(index)?;
+        save_png(&out.join(format!("{}.png", PICTURES[index])), &render_headless(&device, &mut scene, size, 0.0)?)?;
+    }
+    drop(scene);
 
     let noise = noise_texture(253, 131);
     let copy = render_one_to_one(&device, &noise, SamplerDesc::NEAREST)?;
@@ -232,8 +453,10 @@ fn run(args: Args) -> Result<()> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common, size) = (args.window.clone(), args.common.clone(), (args.size, args.size));
+    let (scale, rotate, filter) = (args.scale, args.rotate, args.filter);
+    lesson::run(window, common, size, |device| QuadScene::new(device, scale, rotate, filter), || run(args))
 }
 
 #[cfg(test)]
