@@ -23,6 +23,12 @@
 //! None on this slide (topic 7). The filtering slide's erratum (bicubic reads 16 texels, not
 //! 8) is lesson 08's.
 //!
+//! ## In a window
+//! `--window` shows both halves live with one pan/zoom for the two: drag moves the texture,
+//! the wheel zooms in until single texels fill the panel, so the blocks and the bilinear
+//! ramps between texel centres can be followed pixel by pixel. `+`/`-` double or halve the
+//! texels, `a` steps through the address modes.
+//!
 //! ## Try this
 //! - `--texels 4`: with only 4×4 texels, linear shows its bilinear "diamonds" between centres.
 //! - `--address repeat` and look at the outer edge of the linear half: the blend now wraps
@@ -32,14 +38,17 @@
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::geometry::pan_zoom::PanZoom;
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
+use parvo::scene::{Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::vulkan::commands::set_viewport;
+use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
-use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, OffscreenTarget};
+use parvo::{texture, vk, Binding, DescriptorSet, Device, GraphicsDesc, GraphicsPipeline, Image, OffscreenTarget};
 use parvo::{Result, Sampler, SamplerDesc};
 
 /// What the sampler does outside [0, 1] (`--address`).
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Address {
     /// CLAMP_TO_EDGE: the edge texel continues outwards.
     Clamp,
@@ -50,11 +59,13 @@ enum Address {
 }
 
 /// Lesson 05: magnification with nearest and linear filtering.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 05: magnification, nearest against linear")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Texture size in texels (square).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(2..=256))]
     texels: u32,
@@ -96,6 +107,69 @@ fn small_texture(n: u32) -> image::RgbaImage {
     })
 }
 
+/// UNORM texture and target: texel bytes are filtered as they are (no sRGB decoding), so
+/// the blends between colours are easy to check by hand.
+const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The lesson's draw: the texture through a sampler whose magnification filter is `filter`,
+/// sampled by one full-screen triangle at coordinates an affine function of the pixel.
+struct Magnify {
+    pipeline: GraphicsPipeline,
+    // The set keeps the texture and the sampler alive.
+    set: DescriptorSet,
+    device: Arc<Device>,
+}
+
+impl Magnify {
+    fn new(
+        device: &Arc<Device>,
+        tex: &Arc<Image>,
+        filter: vk::Filter,
+        address: vk::SamplerAddressMode,
+    ) -> Result<Self> {
+        // The sampler, every field visible. Only `mag_filter` matters here: the texture is
+        // magnified everywhere (λ < 0), so `min_filter` and the mip fields are never used.
+        let sampler = Sampler::new(
+            device,
+            "lesson 05 sampler",
+            SamplerDesc {
+                mag_filter: filter,
+                min_filter: filter,
+                mipmap_mode: vk::SamplerMipmapMode::NEAREST,
+                address: [address; 3],
+                border: vk::BorderColor::FLOAT_OPAQUE_BLACK,
+                anisotropy: None,
+                lod_bias: 0.0,
+                min_lod: 0.0,
+                // One level only: 0 turns mipmapping off.
+                max_lod: 0.0,
+            },
+        )?;
+        let set = DescriptorSet::new(device, "lesson 05 set", &[Binding::fragment_texture(tex, &sampler)])?;
+        let pipeline = GraphicsPipeline::new(
+            device,
+            &GraphicsDesc {
+                set_layouts: &[set.layout],
+                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                ..GraphicsDesc::new(
+                    "magnification",
+                    shaders::FULLSCREEN_TRIANGLE_VERT,
+                    shaders::SAMPLE_AFFINE_FRAG_D2,
+                    FORMAT,
+                )
+            },
+        )?;
+        Ok(Magnify { pipeline, set, device: device.clone() })
+    }
+
+    /// Binds, pushes `push` and draws the full-screen triangle, inside a pass.
+    fn draw(&self, cmd: vk::CommandBuffer, push: &Push) {
+        self.pipeline.bind(cmd, Some(self.set.set));
+        self.pipeline.push(cmd, push);
+        parvo::vulkan::commands::draw(&self.device, cmd, 3);
+    }
+}
+
 /// Draws `texture` filling a `size`×`size` target through a sampler whose magnification
 /// filter is `filter`.
 fn render(
@@ -105,71 +179,216 @@ fn render(
     address: vk::SamplerAddressMode,
     size: u32,
 ) -> Result<image::RgbaImage> {
-    // UNORM texture and target: texel bytes are filtered as they are (no sRGB decoding), so
-    // the blends between colours are easy to check by hand.
-    let format = vk::Format::R8G8B8A8_UNORM;
-    let tex = texture::upload_rgba8(device, "lesson 05 texture", texture, format)?;
-    // The sampler, every field visible. Only `mag_filter` matters here: the texture is
-    // magnified everywhere (λ < 0), so `min_filter` and the mip fields are never used.
-    let sampler = Sampler::new(
-        device,
-        "lesson 05 sampler",
-        SamplerDesc {
-            mag_filter: filter,
-            min_filter: filter,
-            mipmap_mode: vk::SamplerMipmapMode::NEAREST,
-            address: [address; 3],
-            border: vk::BorderColor::FLOAT_OPAQUE_BLACK,
-            anisotropy: None,
-            lod_bias: 0.0,
-            min_lod: 0.0,
-            // One level only: 0 turns mipmapping off.
-            max_lod: 0.0,
-        },
-    )?;
-    let set = DescriptorSet::new(device, "lesson 05 set", &[Binding::fragment_texture(&tex, &sampler)])?;
-    let pipeline = GraphicsPipeline::new(
-        device,
-        &GraphicsDesc {
-            set_layouts: &[set.layout],
-            push_constant_bytes: std::mem::size_of::<Push>() as u32,
-            ..GraphicsDesc::new(
-                "magnification",
-                shaders::FULLSCREEN_TRIANGLE_VERT,
-                shaders::SAMPLE_AFFINE_FRAG_D2,
-                format,
-            )
-        },
-    )?;
+    let tex = texture::upload_rgba8(device, "lesson 05 texture", texture, FORMAT)?;
+    let draw = Magnify::new(device, &tex, filter, address)?;
     // uv = gl_FragCoord / size: pixel centre (x + ½)/size, so u runs from 0 to 1 across.
     let s = 1.0 / size as f32;
     let push = Push { origin: [0.0; 4], dx: [s, 0.0, 0.0, 0.0], dy: [0.0, s, 0.0, 0.0] };
-    let target = OffscreenTarget::new(device, "lesson 05 target", size, size, format, false)?;
+    let target = OffscreenTarget::new(device, "lesson 05 target", size, size, FORMAT, false)?;
     target.render("magnify", [0.0; 4], |cmd| {
-        pipeline.bind(cmd, Some(set.set));
-        pipeline.push(cmd, &push);
-        parvo::vulkan::commands::draw(device, cmd, 3);
+        draw.draw(cmd, &push);
         Ok(())
     })?;
     target.read_rgba8()
 }
 
+/// The gap between the two halves, in pixels, and its grey.
+const GAP: u32 = 4;
+const GAP_GREY: u8 = 32;
+
 /// Two images side by side with a 4-pixel dark gap.
 fn side_by_side(left: &image::RgbaImage, right: &image::RgbaImage) -> image::RgbaImage {
     let (w, h) = left.dimensions();
-    let mut out = image::RgbaImage::from_pixel(2 * w + 4, h, image::Rgba([32, 32, 32, 255]));
+    let mut out = image::RgbaImage::from_pixel(2 * w + GAP, h, image::Rgba([GAP_GREY, GAP_GREY, GAP_GREY, 255]));
     image::imageops::overlay(&mut out, left, 0, 0);
-    image::imageops::overlay(&mut out, right, i64::from(w) + 4, 0);
+    image::imageops::overlay(&mut out, right, i64::from(w + GAP), 0);
     out
+}
+
+impl Address {
+    fn vk(self) -> vk::SamplerAddressMode {
+        match self {
+            Address::Clamp => vk::SamplerAddressMode::CLAMP_TO_EDGE,
+            Address::Repeat => vk::SamplerAddressMode::REPEAT,
+            Address::Mirror => vk::SamplerAddressMode::MIRRORED_REPEAT,
+        }
+    }
+}
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("+/-", "twice or half as many texels (2 to 256)"),
+    ("a", "next address mode: clamp, repeat, mirror"),
+    ("r", "back to the whole texture"),
+    ("drag", "move the texture (both halves)"),
+    ("wheel", "zoom in, down to single texels"),
+];
+
+/// The lesson in a window: the two halves of `05_magnification.png` as two viewports of one
+/// pass, with one pan/zoom for both.
+struct MagnifyScene {
+    start: (u32, Address),
+    texels: u32,
+    address: Address,
+    nearest: Magnify,
+    linear: Magnify,
+    view: PanZoom,
+    size: (u32, u32),
+    device: Arc<Device>,
+}
+
+impl MagnifyScene {
+    fn new(device: &Arc<Device>, texels: u32, address: Address) -> Result<Self> {
+        let (nearest, linear) = Self::draws(device, texels, address)?;
+        let view = PanZoom::new(f64::from(texels), [0.0, 0.0, 1.0, 1.0]);
+        Ok(MagnifyScene {
+            start: (texels, address),
+            texels,
+            address,
+            nearest,
+            linear,
+            view,
+            size: (1, 1),
+            device: device.clone(),
+        })
+    }
+
+    /// One texture, two samplers.
+    fn draws(device: &Arc<Device>, texels: u32, address: Address) -> Result<(Magnify, Magnify)> {
+        let tex = texture::upload_rgba8(device, "lesson 05 texture", &small_texture(texels), FORMAT)?;
+        Ok((
+            Magnify::new(device, &tex, vk::Filter::NEAREST, address.vk())?,
+            Magnify::new(device, &tex, vk::Filter::LINEAR, address.vk())?,
+        ))
+    }
+
+    fn rebuild(&mut self) -> Result<()> {
+        (self.nearest, self.linear) = Self::draws(&self.device, self.texels, self.address)?;
+        self.resize(self.size.0, self.size.1)
+    }
+
+    /// The width of each half: the picture is two halves and the gap.
+    fn half(&self) -> u32 {
+        self.size.0.saturating_sub(GAP).max(2) / 2
+    }
+
+    /// The push constants for the half that starts at pixel `x0`: the pixel's coordinate in
+    /// the half (0…1), through the pan/zoom view, as `origin + dx·x + dy·y`.
+    fn push(&self, x0: u32) -> Push {
+        // uv = centre + (q − ½) / zoom with q = ((x − x0) / w, y / h), written out as affine.
+        let (w, h) = (f64::from(self.half()), f64::from(self.size.1));
+        let (c, z) = (self.view.centre, self.view.zoom);
+        let u0 = c.x - (f64::from(x0) / w + 0.5) / z;
+        let v0 = c.y - 0.5 / z;
+        Push {
+            origin: [u0 as f32, v0 as f32, 0.0, 0.0],
+            dx: [(1.0 / (w * z)) as f32, 0.0, 0.0, 0.0],
+            dy: [0.0, (1.0 / (h * z)) as f32, 0.0, 0.0],
+        }
+    }
+}
+
+impl Scene for MagnifyScene {
+    fn name(&self) -> &str {
+        "05_magnification"
+    }
+
+    fn status(&self) -> String {
+        format!(
+            "{n}x{n} texels, {:?} addressing, nearest | linear, zoom {:.1}×",
+            self.address,
+            self.view.zoom,
+            n = self.texels
+        )
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Plus if self.texels < 256 => self.texels *= 2,
+            Key::Minus if self.texels > 2 => self.texels /= 2,
+            Key::Char('a') => {
+                self.address = match self.address {
+                    Address::Clamp => Address::Repeat,
+                    Address::Repeat => Address::Mirror,
+                    Address::Mirror => Address::Clamp,
+                }
+            }
+            Key::Char('r') => {
+                self.view.reset();
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        }
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        // The right half shows the same texture region: a pointer there stands for the point
+        // at the same place in the left half, which the view maps.
+        let shift = (self.half() + GAP) as f32;
+        let input = match input {
+            Pointer::Wheel { lines, x, y } if x >= shift => Pointer::Wheel { lines, x: x - shift, y },
+            other => other,
+        };
+        self.view.pointer(input)
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &["05_magnification"]
+    }
+
+    fn show_picture(&mut self, _index: usize) -> Result<()> {
+        (self.texels, self.address) = self.start;
+        self.view.reset();
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        ((self.texels, self.address) == self.start && self.view.is_identity()).then_some(0)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: FORMAT, depth: false }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        // The view maps the left half; the right one follows with the same texture region.
+        let half = f64::from(self.half());
+        self.view.set_view([0.0, 0.0, half, f64::from(height)], f64::from(self.texels));
+        Ok(())
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let (w, h) = frame.target.size();
+        let half = self.half();
+        let rect = |x: u32, width: u32| vk::Rect2D {
+            offset: vk::Offset2D { x: x as i32, y: 0 },
+            extent: vk::Extent2D { width: width.max(1), height: h },
+        };
+        let (left, right) = (rect(0, half), rect(half + GAP, w.saturating_sub(half + GAP)));
+        let (push_left, push_right) = (self.push(0), self.push(half + GAP));
+        let grey = f32::from(GAP_GREY) / 255.0;
+        let (device, nearest, linear) = (&self.device, &self.nearest, &self.linear);
+        // Cleared to the gap's grey; the two halves are drawn over it.
+        frame.target.record_pass(frame.cmd, Load::Clear([grey, grey, grey, 1.0]), |cmd| {
+            set_viewport(device, cmd, left);
+            nearest.draw(cmd, &push_left);
+            set_viewport(device, cmd, right);
+            linear.draw(cmd, &push_right);
+            Ok(())
+        })
+    }
 }
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let address = match args.address {
-        Address::Clamp => vk::SamplerAddressMode::CLAMP_TO_EDGE,
-        Address::Repeat => vk::SamplerAddressMode::REPEAT,
-        Address::Mirror => vk::SamplerAddressMode::MIRRORED_REPEAT,
-    };
+    let address = args.address.vk();
     let tex = small_texture(args.texels);
     let nearest = render(&device, &tex, vk::Filter::NEAREST, address, args.size)?;
     let linear = render(&device, &tex, vk::Filter::LINEAR, address, args.size)?;
@@ -185,8 +404,10 @@ fn run(args: Args) -> Result<()> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common, size) = (args.window.clone(), args.common.clone(), (2 * args.size + GAP, args.size));
+    let (texels, address) = (args.texels, args.address);
+    lesson::run(window, common, size, |device| MagnifyScene::new(device, texels, address), || run(args))
 }
 
 #[cfg(test)]

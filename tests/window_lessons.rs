@@ -312,3 +312,16 @@ fn lesson01_window_matches_headless_and_zooms() {
     assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "zooming changes the picture");
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson05_window_matches_headless_and_follows_keys() {
+    let x = Xvfb::start();
+    let args = ["--size", "64", "--texels", "16"];
+    let mut w = window_matches_headless(&x, "05_magnification", &args, "05_magnification.png", "16x16 texels");
+    let out = scratch("05-32");
+    headless("05_magnification", &["--size", "64", "--texels", "32"], &out);
+    // The right half is drawn through a viewport shifted by 68 pixels: its coordinates are
+    // the same up to float rounding, well inside SAME_PICTURE.
+    assert_shows("05-plus", &press(&x, &mut w, "plus", "32x32 texels"), &png(&out, "05_magnification.png"));
+    close_and_check(&x, w);
+}
