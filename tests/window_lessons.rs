@@ -325,3 +325,20 @@ fn lesson05_window_matches_headless_and_follows_keys() {
     assert_shows("05-plus", &press(&x, &mut w, "plus", "32x32 texels"), &png(&out, "05_magnification.png"));
     close_and_check(&x, w);
 }
+
+/// As a person runs it: `06_mipmaps --window` keeps drawing until Escape, and the plane moves
+/// (two captures a second apart differ), then Escape exits 0.
+#[test]
+fn lesson06_moves_until_escape() {
+    let x = Xvfb::start();
+    let mut w = WindowedLesson::start(&x, &lesson("06_mipmaps"), &["--window", "--window-size", "160x120"]);
+    w.wait_for("status: ", PATIENCE);
+    let first = x.capture(w.window);
+    std::thread::sleep(Duration::from_secs(1));
+    let second = x.capture(w.window);
+    assert_ne!(first, second, "the camera moves: captures a second apart differ");
+    x.key(w.window, "Escape");
+    let (status, _, lines) = w.wait_exit(PATIENCE);
+    assert!(status.success(), "Escape exits 0, got {status}");
+    assert!(validation_messages(&lines).is_empty());
+}

@@ -715,6 +715,9 @@ fn print_report<S: Scene>(app: &App<S>, counts: CreationCounts, rss_end: Option<
         println!("  (validation on: CPU times include the layer's checks; PARVO_VALIDATION=0 times the engine alone)");
     }
     if mode == "FIFO" {
-        println!("  (FIFO: one frame per refresh of the display, so fps shows the refresh rate, not the work)");
+        println!(
+            "  (FIFO: on a real display the frame rate stops at its refresh rate; a virtual X server has no refresh, \
+             and lavapipe's X11 path copies each frame at once, so there FIFO measures the work; docs/window.md)"
+        );
     }
 }
