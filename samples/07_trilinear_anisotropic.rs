@@ -28,6 +28,12 @@
 //! - `out/07_hw_aniso_x2.png` … `x16.png`: the sampler's `anisotropy` field at 2, 4, 8, 16.
 //! - `out/07_shader_aniso_x2.png` … `x16.png`: the N-sample scheme with at most 2 … 16 samples.
 //!
+//! ## In a window
+//! `--window` shows the plane live, the camera moving slowly forward as in lesson 06:
+//! `+`/`-` step the anisotropy through ×1 (trilinear), ×2, ×4, ×8, ×16, `h` switches between
+//! the hardware's anisotropy and the shader's N samples; drag tilts the camera, the wheel
+//! zooms; `←`/`→` step through the nine pictures below.
+//!
 //! ## Erratum
 //! The slide's RIP-map explanation is a model, not an error, but it is not what GPUs do:
 //! they sample along the footprint (taught here next to it). The filtering slide's erratum,
@@ -36,33 +42,36 @@
 //! ## Try this
 //! - `--max-aniso 16` only, then compare `07_shader_aniso_x16.png` with `07_trilinear.png`
 //!   near the horizon: the checker cells stay separate much further away.
-//! - `--frames 20` and read the printed GPU times: how much does each doubling cost?
+//! - `--timing-frames 20` and read the printed GPU times: how much does each doubling cost?
+//! - `--window`, then `h` and `+`: watch the horizon sharpen as the shader's samples double.
 //! - `--lod-bias 1` on both: anisotropy cannot bring back detail that a positive bias threw away.
 
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::measure::metrics::flip_mean;
 use parvo::measure::stats::median;
-use parvo::scenes::plane::{plane_texture_image, PlaneCamera, PlaneScene, Shading};
+use parvo::scene::{Button, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::plane::{plane_texture_image, PlaneCamera, PlanePass, PlaneScene, Shading, PLANE_FORMAT};
 use parvo::texture::mip_chain;
 use parvo::texture::MipGen;
-use parvo::{vk, Device, Result, Sampler, SamplerDesc};
+use parvo::{vk, DescriptorSet, Device, Result, Sampler, SamplerDesc};
 
 /// Lesson 07: trilinear against hardware and shader anisotropic filtering.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 07: trilinear and anisotropic filtering")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Draw only this anisotropy level instead of all four.
     #[arg(long, value_enum)]
     max_aniso: Option<Level>,
-    /// Timed frames per image (after one untimed warm-up frame).
+    /// Timed frames per image (after one untimed warm-up frame). (`--frames` is the window's.)
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
-    frames: u32,
+    timing_frames: u32,
     /// LOD bias of every sampler.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     lod_bias: f32,
@@ -132,18 +141,28 @@ struct Rendered {
     pub gpu_ms: f64,
 }
 
-/// Renders trilinear, hardware anisotropy and shader anisotropy at each of `levels`.
+/// How fast the camera moves forward in world units per second, as in lesson 06; time 0 is
+/// the still pictures' camera.
+const CAMERA_SPEED: f32 = 0.25;
+
+/// The plane's camera at animation time `time`.
+fn camera_at(time: f64) -> PlaneCamera {
+    PlaneCamera { forward: CAMERA_SPEED * time as f32, ..PlaneCamera::CLASSIC }
+}
+
+/// Renders trilinear, hardware anisotropy and shader anisotropy at each of `levels`, at
+/// animation time `time`.
 fn render_all(
     device: &Arc<Device>,
     size: (u32, u32),
     levels: &[u32],
-    frames: u32,
+    (frames, time): (u32, f64),
     lod_bias: f32,
 ) -> Result<Vec<Rendered>> {
     // The exact chain in linear light: the differences between filters are then the
     // filters', not the chain's.
     let texture = plane_texture_image(device, MipGen::Exact)?;
-    let scene = PlaneScene::new(device, &texture, size, PlaneCamera::CLASSIC)?;
+    let scene = PlaneScene::new(device, &texture, size, camera_at(time))?;
     let tri = Sampler::new(device, "trilinear", trilinear(lod_bias))?;
     let mut out = Vec::new();
     let mut draw = |name: String, sampler: &Arc<Sampler>, shading: Shading| -> Result<()> {
@@ -169,7 +188,8 @@ fn run(args: Args) -> Result<()> {
         Some(level) => vec![level.samples()],
         None => LEVELS.to_vec(),
     };
-    let rendered = render_all(&device, (args.width, args.height), &levels, args.frames, args.lod_bias)?;
+    let timing = (args.timing_frames, args.window.time);
+    let rendered = render_all(&device, (args.width, args.height), &levels, timing, args.lod_bias)?;
     let tri = &rendered[0];
     for r in &rendered {
         save_png(&args.common.out.join(format!("07_{}.png", r.name)), &r.image)?;
@@ -200,9 +220,160 @@ fn run(args: Args) -> Result<()> {
     lesson::finish(&device)
 }
 
+/// The lesson's nine pictures, in the order `←`/`→` steps through them.
+const PICTURES: [&str; 9] = [
+    "07_trilinear",
+    "07_hw_aniso_x2",
+    "07_hw_aniso_x4",
+    "07_hw_aniso_x8",
+    "07_hw_aniso_x16",
+    "07_shader_aniso_x2",
+    "07_shader_aniso_x4",
+    "07_shader_aniso_x8",
+    "07_shader_aniso_x16",
+];
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("+/-", "anisotropy up/down: x1 (trilinear), x2, x4, x8, x16"),
+    ("h", "the hardware's anisotropy / the shader's N samples"),
+    ("r", "reset the camera"),
+    ("drag", "tilt the camera (pitch)"),
+    ("wheel", "zoom (field of view)"),
+];
+
+/// The lesson in a window: the plane with trilinear or one anisotropy level, done by the
+/// sampler or by the shader, the camera moving forward with time.
+struct AnisoScene {
+    pass: PlanePass,
+    /// 1 (trilinear), 2, 4, 8 or 16.
+    level: u32,
+    shader: bool,
+    lod_bias: f32,
+    camera: PlaneCamera,
+    // The sampler of the current setting, inside the set (made when the setting changes).
+    set: DescriptorSet,
+    device: Arc<Device>,
+}
+
+impl AnisoScene {
+    fn new(device: &Arc<Device>, lod_bias: f32) -> Result<Self> {
+        let pass = PlanePass::new(device, &plane_texture_image(device, MipGen::Exact)?)?;
+        let sampler = Sampler::new(device, "trilinear", trilinear(lod_bias))?;
+        let set = pass.descriptor_set(&sampler)?;
+        Ok(AnisoScene {
+            pass,
+            level: 1,
+            shader: false,
+            lod_bias,
+            camera: PlaneCamera::CLASSIC,
+            set,
+            device: device.clone(),
+        })
+    }
+
+    /// The sampler for the setting: the shader's scheme samples through a trilinear sampler.
+    fn rebuild(&mut self) -> Result<()> {
+        let desc = if self.level == 1 || self.shader {
+            trilinear(self.lod_bias)
+        } else {
+            hardware_anisotropic(self.level, self.lod_bias)
+        };
+        let sampler = Sampler::new(&self.device, "plane sampler", desc)?;
+        self.set = self.pass.descriptor_set(&sampler)?;
+        Ok(())
+    }
+}
+
+impl Scene for AnisoScene {
+    fn name(&self) -> &str {
+        "07_trilinear_anisotropic"
+    }
+
+    fn status(&self) -> String {
+        match (self.level, self.shader) {
+            (1, _) => "trilinear (x1)".to_string(),
+            (n, false) => format!("hardware anisotropy x{n}"),
+            (n, true) => format!("shader anisotropy x{n} ({n} trilinear samples)"),
+        }
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Plus if self.level < 16 => self.level *= 2,
+            Key::Minus if self.level > 1 => self.level /= 2,
+            Key::Char('h') => self.shader = !self.shader,
+            Key::Char('r') => {
+                self.camera = PlaneCamera::CLASSIC;
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        }
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        match input {
+            Pointer::Drag { button: Button::Left, dy, .. } => {
+                self.camera.pitch_deg = (self.camera.pitch_deg + 0.2 * dy).clamp(3.0, 80.0);
+                dy != 0.0
+            }
+            Pointer::Wheel { lines, .. } => {
+                self.camera.fov_y_deg = (self.camera.fov_y_deg * 0.9f32.powf(lines)).clamp(5.0, 100.0);
+                lines != 0.0
+            }
+            Pointer::Drag { .. } => false,
+        }
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        (self.level, self.shader) = match index {
+            0 => (1, false),
+            1..=4 => (LEVELS[index - 1], false),
+            _ => (LEVELS[(index - 5).min(3)], true),
+        };
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        let i = LEVELS.iter().position(|&l| l == self.level);
+        Some(match (i, self.shader) {
+            (None, _) => 0,
+            (Some(i), false) => 1 + i,
+            (Some(i), true) => 5 + i,
+        })
+    }
+
+    fn animates(&self) -> bool {
+        true
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: PLANE_FORMAT, depth: false }
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let camera = PlaneCamera { forward: self.camera.forward + CAMERA_SPEED * frame.time as f32, ..self.camera };
+        let shading =
+            if self.shader && self.level > 1 { Shading::ShaderAnisotropic(self.level) } else { Shading::Hardware };
+        self.pass.record(frame.cmd, frame.target, &camera, &self.set, shading)
+    }
+}
+
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common, size) = (args.window.clone(), args.common.clone(), (args.width, args.height));
+    let lod_bias = args.lod_bias;
+    lesson::run(window, common, size, |device| AnisoScene::new(device, lod_bias), || run(args))
 }
 
 #[cfg(test)]
@@ -224,7 +395,7 @@ mod tests {
     #[test]
     fn screenshots() {
         let device = lavapipe();
-        let rendered = render_all(&device, SIZE, &LEVELS, 1, 0.0).unwrap();
+        let rendered = render_all(&device, SIZE, &LEVELS, (1, 0.0), 0.0).unwrap();
         let t = Thresholds { mean: 0.01, percentile: Some((0.99, 0.3)) };
         for r in &rendered {
             check_screenshot(&format!("07_{}", r.name), &r.image, t);
@@ -243,7 +414,7 @@ mod tests {
     #[test]
     fn anisotropy_is_closer_to_the_ground_truth() {
         let device = lavapipe();
-        let rendered = render_all(&device, SIZE, &[2, 16], 1, 0.0).unwrap();
+        let rendered = render_all(&device, SIZE, &[2, 16], (1, 0.0), 0.0).unwrap();
         let truth = ground_truth(&PlaneCamera::CLASSIC, &plane_texture(256), SIZE);
         let err = |n: &str| flip_mean(&truth, &rendered.iter().find(|r| r.name == n).unwrap().image);
         let (tri, hw, s2, s16) =

@@ -342,3 +342,17 @@ fn lesson06_moves_until_escape() {
     assert!(status.success(), "Escape exits 0, got {status}");
     assert!(validation_messages(&lines).is_empty());
 }
+
+#[test]
+fn lesson07_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    let args = ["--width", "128", "--height", "96", "--time", "1"];
+    let mut w = window_matches_headless(&x, "07_trilinear_anisotropic", &args, "07_trilinear.png", "trilinear");
+    let out = scratch("07");
+    headless("07_trilinear_anisotropic", &args, &out);
+    assert!(flip_mean(&png(&out, "07_trilinear.png"), &png(&out, "07_shader_aniso_x4.png")) > 0.01);
+    assert_shows("07-plus", &press(&x, &mut w, "plus", "hardware anisotropy x2"), &png(&out, "07_hw_aniso_x2.png"));
+    assert_shows("07-h", &press(&x, &mut w, "h", "shader anisotropy x2"), &png(&out, "07_shader_aniso_x2.png"));
+    assert_shows("07-right", &press(&x, &mut w, "Right", "shader anisotropy x4"), &png(&out, "07_shader_aniso_x4.png"));
+    close_and_check(&x, w);
+}
