@@ -20,6 +20,11 @@
 //! - `--info FILE...`: one line of JSON per file (counts, bounds, surface area, warnings),
 //!   or an error naming the file and line and exit status 1.
 //!
+//! ## In a window
+//! `--window` shows the meshes live: drag turns the camera around them, the wheel comes
+//! closer; `1`, `2`, `3` show the cube, the sphere or the house alone (framed as `--render`
+//! frames one file), `0` the three again. `--render FILE --window` shows any `.obj`.
+//!
 //! ## Erratum
 //! The slide lists the face form without texture coordinates as `f v1//vt1 ...`; the index
 //! after `//` is a **normal** index: `f v1//vn1 v2//vn2 v3//vn3`.
@@ -35,21 +40,26 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
 use glam::{Mat4, Vec3, Vec4};
-use parvo::lesson::{self, save_png, CommonArgs};
+use parvo::geometry::orbit::Orbit;
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::mesh_obj::gpu_mesh::{load_srgb_texture_with_mips, upload_srgb_with_mips};
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
+use parvo::scene::{render_headless, Key, Pointer, Scene, TargetDesc};
+use parvo::vulkan::commands::memory_barrier;
+use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
 use parvo::{vk, Binding, Buffer, DescriptorSet, Device, GpuMesh, GraphicsDesc, GraphicsPipeline, Image};
 use parvo::{OffscreenTarget, Result, Sampler, SamplerDesc};
 
 /// Task #7: load OBJ meshes with MeshObjFile and draw them lit and textured.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Task #7: MeshObjFile, the cube, the sphere and the house")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Print one line of JSON per file (statistics) and exit; non-zero if any file fails.
     #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with = "render")]
     info: Vec<PathBuf>,
@@ -142,7 +152,7 @@ fn print_info(files: &[PathBuf], crease: f32) -> bool {
 /// The camera and light, as `mesh_common.glsl`'s `Frame` block (std140: four-float rows).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Frame {
+struct FrameBlock {
     view_proj: [[f32; 4]; 4],
     camera_position: [f32; 4],
     light_direction: [f32; 4],
@@ -183,141 +193,319 @@ fn model_matrix(mesh: &MeshObjFile, i: usize, n: usize, yaw: f32) -> Mat4 {
         * Mat4::from_translation(-centre)
 }
 
-/// Draws `meshes` side by side into a `width`×`height` image (see the module docs).
-fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], (width, height): (u32, u32)) -> Result<image::RgbaImage> {
-    let n = meshes.len().max(1);
-    // The camera: 30° vertical field of view, far enough back that n unit spheres side by
-    // side (2.3 apart) fit both across and up, looking slightly down.
+/// The camera of the picture: 30° vertical field of view, far enough back that `n` unit
+/// spheres side by side (2.3 apart) fit both across and up, looking slightly down; or, once
+/// the window's orbit has moved, from the orbit. Returns the block and the eye's distance.
+fn frame_block(n: usize, (width, height): (u32, u32), orbit: Option<&Orbit>) -> FrameBlock {
     let fov = 30f32.to_radians();
     let aspect = width as f32 / height as f32;
     let half_w = (n as f32 - 1.0) * 1.15 + 1.1;
     let distance = (1.15 / (fov * 0.5).tan()).max(half_w / ((fov * 0.5).tan() * aspect)) + 1.0;
-    let eye = Vec3::new(0.0, 0.35, 1.0).normalize() * distance;
+    let (eye, d) = match orbit {
+        Some(o) => (o.eye(Vec3::ZERO), o.distance as f32),
+        None => (Vec3::new(0.0, 0.35, 1.0).normalize() * distance, distance),
+    };
     let view = glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y);
-    // glam's Vulkan projection: depth 0..1 and y pointing down, as Vulkan's clip space.
-    let proj = glam::camera::rh::proj::vulkan::perspective(fov, aspect, distance * 0.2, distance * 3.0);
-    let frame = Frame {
+    // glam's Vulkan projection: depth 0..1 and y pointing down, as Vulkan's clip space. The
+    // near and far planes follow the eye's distance, so a closer orbit still sees everything.
+    let proj = glam::camera::rh::proj::vulkan::perspective(fov, aspect, d * 0.2, d * 3.0);
+    FrameBlock {
         view_proj: (proj * view).to_cols_array_2d(),
         camera_position: eye.extend(1.0).to_array(),
         // Towards the light: from the upper left, in front.
         light_direction: Vec3::new(-0.45, 0.75, 0.5).normalize().extend(0.0).to_array(),
         light_color: Vec4::new(1.0, 0.97, 0.92, 0.18).to_array(),
-    };
-    let frame_buffer =
-        Arc::new(Buffer::with_data(device, "task 7 frame", vk::BufferUsageFlags::UNIFORM_BUFFER, &[frame])?);
-    // Repeat addressing: texture coordinates outside 0..1 tile (slides, Part 1, topic 5);
-    // trilinear filtering, because tiled bricks are minified several times.
-    let sampler = Sampler::new(
-        device,
-        "task 7 sampler",
-        SamplerDesc::LINEAR_MIPMAP_LINEAR.with_address(vk::SamplerAddressMode::REPEAT),
-    )?;
-    let white = upload_srgb_with_mips(device, "white", &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))?;
+    }
+}
 
-    // Textures, loaded once per file (the house's walls and chimney share one).
-    let mut textures: Vec<(PathBuf, Arc<Image>)> = Vec::new();
-    let mut gpu = Vec::new();
-    for mesh in meshes {
-        let mut materials = Vec::new();
-        // Index len(): faces with no material (or an unknown one) draw in light grey.
-        for m in mesh.materials().iter().map(Some).chain([None]) {
-            let tex = m.and_then(|m| m.diffuse_texture.as_ref());
-            let textured = tex.is_some() && mesh.uvs().is_some();
-            let image = match tex.filter(|_| textured) {
-                Some(t) => {
-                    if !textures.iter().any(|(p, _)| *p == t.path) {
-                        let image = load_srgb_texture_with_mips(device, &t.path)?;
-                        textures.push((t.path.clone(), image));
+/// The orbit that starts where [`frame_block`]'s picture camera is.
+fn picture_orbit(n: usize, size: (u32, u32)) -> Orbit {
+    let eye = Vec3::from_slice(&frame_block(n, size, None).camera_position[..3]);
+    let pitch = f64::from(eye.y.atan2(eye.z)).to_degrees();
+    let d = f64::from(eye.length());
+    Orbit::new(0.0, pitch, d, (0.3 * d, 3.0 * d))
+}
+
+/// The meshes on the GPU, ready to draw from any camera: the lesson's whole draw (materials,
+/// textures, pipelines, model matrices), made once.
+struct MeshDraw {
+    gpu: Vec<(GpuMesh, Vec<DrawMaterial>)>,
+    pipelines: Vec<(bool, GraphicsPipeline)>,
+    models: Vec<Mat4>,
+    frame_buffer: Arc<Buffer>,
+    count: usize,
+    device: Arc<Device>,
+}
+
+/// The sky behind the meshes.
+const SKY: [f32; 4] = [0.55, 0.62, 0.7, 1.0];
+
+impl MeshDraw {
+    /// Uploads `meshes` with their materials and textures and builds the pipelines, for a
+    /// picture of `size` (the frame block's first contents).
+    fn new(device: &Arc<Device>, meshes: &[&MeshObjFile], size: (u32, u32)) -> Result<Self> {
+        let n = meshes.len().max(1);
+        // TRANSFER_DST too: the window replaces the block every frame (`record`).
+        let frame_buffer = Arc::new(Buffer::with_data(
+            device,
+            "task 7 frame",
+            vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            &[frame_block(n, size, None)],
+        )?);
+        // Repeat addressing: texture coordinates outside 0..1 tile (slides, Part 1, topic 5);
+        // trilinear filtering, because tiled bricks are minified several times.
+        let sampler = Sampler::new(
+            device,
+            "task 7 sampler",
+            SamplerDesc::LINEAR_MIPMAP_LINEAR.with_address(vk::SamplerAddressMode::REPEAT),
+        )?;
+        let white = upload_srgb_with_mips(device, "white", &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))?;
+
+        // Textures, loaded once per file (the house's walls and chimney share one).
+        let mut textures: Vec<(PathBuf, Arc<Image>)> = Vec::new();
+        let mut gpu = Vec::new();
+        for mesh in meshes {
+            let mut materials = Vec::new();
+            // Index len(): faces with no material (or an unknown one) draw in light grey.
+            for m in mesh.materials().iter().map(Some).chain([None]) {
+                let tex = m.and_then(|m| m.diffuse_texture.as_ref());
+                let textured = tex.is_some() && mesh.uvs().is_some();
+                let image = match tex.filter(|_| textured) {
+                    Some(t) => {
+                        if !textures.iter().any(|(p, _)| *p == t.path) {
+                            let image = load_srgb_texture_with_mips(device, &t.path)?;
+                            textures.push((t.path.clone(), image));
+                        }
+                        textures.iter().find(|(p, _)| *p == t.path).map_or(&white, |(_, i)| i)
                     }
-                    textures.iter().find(|(p, _)| *p == t.path).map_or(&white, |(_, i)| i)
-                }
-                None => &white,
-            };
-            let set = DescriptorSet::new(
-                device,
-                "task 7 material",
-                &[
-                    Binding::Uniform {
-                        buffer: frame_buffer.clone(),
-                        stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                    },
-                    Binding::fragment_texture(image, &sampler),
-                ],
-            )?;
-            let default_kd = if textured { [1.0; 3] } else { [0.8; 3] };
-            let kd = m.and_then(|m| m.diffuse).unwrap_or(default_kd);
-            let ks = m.and_then(|m| m.specular).unwrap_or([0.2; 3]);
-            let ns = m.and_then(|m| m.shininess).unwrap_or(32.0);
-            let o = tex.map(|t| t.options.clone()).unwrap_or_default();
-            materials.push(DrawMaterial {
-                set,
-                diffuse: [kd[0], kd[1], kd[2], 1.0],
-                specular: [ks[0], ks[1], ks[2], ns],
-                uv_transform: [o.scale[0], o.scale[1], o.offset[0], o.offset[1]],
-                textured,
-            });
-        }
-        gpu.push((GpuMesh::upload(device, mesh)?, materials));
-    }
-
-    // One pipeline per vertex layout (with and without UVs). Every material's set has the
-    // same bindings, so any of their layouts is compatible with the pipeline's.
-    let target = OffscreenTarget::new(device, "task 7", width, height, vk::Format::R8G8B8A8_SRGB, true)?;
-    let mut pipelines: Vec<(bool, GraphicsPipeline)> = Vec::new();
-    for (mesh, materials) in &gpu {
-        if pipelines.iter().any(|(uv, _)| *uv == mesh.has_uvs()) {
-            continue;
-        }
-        let Some(first) = materials.first() else { continue };
-        let bindings = mesh.layout.bindings();
-        let attributes = mesh.layout.descriptions();
-        let set_layouts = [first.set.layout];
-        let vert = if mesh.has_uvs() { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
-        let desc = GraphicsDesc {
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
-            set_layouts: &set_layouts,
-            push_constant_bytes: std::mem::size_of::<Push>() as u32,
-            depth_format: Some(OffscreenTarget::DEPTH_FORMAT),
-            // No culling: parvo's assets wind every face counter-clockwise seen from outside,
-            // but files from elsewhere often mix windings (and `--render` takes any file). The
-            // depth test hides the far side; mesh.frag lights back faces from their side.
-            cull_mode: vk::CullModeFlags::NONE,
-            ..GraphicsDesc::new("task 7 mesh", vert, shaders::MESH_FRAG, vk::Format::R8G8B8A8_SRGB)
-        };
-        pipelines.push((mesh.has_uvs(), GraphicsPipeline::new(device, &desc)?));
-    }
-
-    let yaws = |i: usize| if n == 3 { [-30.0, 200.0, -32.0][i] } else { -30.0 };
-    let models: Vec<Mat4> = meshes.iter().enumerate().map(|(i, m)| model_matrix(m, i, n, yaws(i))).collect();
-    target.render("task 7 meshes", [0.55, 0.62, 0.7, 1.0], |cmd| {
-        // Draws grouped by pipeline, each pipeline bound once (the GPU vendors' advice: sort
-        // draws by pipeline); a material change binds only its descriptor set. The surfaces
-        // are opaque and depth-tested, so the order does not change the picture.
-        for (has_uvs, pipeline) in &pipelines {
-            pipeline.bind(cmd, None);
-            for (i, (mesh, materials)) in gpu.iter().enumerate().filter(|(_, (mesh, _))| mesh.has_uvs() == *has_uvs) {
-                mesh.bind(device, cmd);
-                for part in &mesh.parts {
-                    let m = &materials[part.material.unwrap_or(materials.len() - 1)];
-                    pipeline.bind_set(cmd, m.set.set);
-                    pipeline.push(
-                        cmd,
-                        &Push {
-                            model: models[i].to_cols_array_2d(),
-                            diffuse: m.diffuse,
-                            specular: m.specular,
-                            uv_transform: m.uv_transform,
-                            flags: [u32::from(m.textured), 0, 0, 0],
+                    None => &white,
+                };
+                let set = DescriptorSet::new(
+                    device,
+                    "task 7 material",
+                    &[
+                        Binding::Uniform {
+                            buffer: frame_buffer.clone(),
+                            stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                         },
-                    );
-                    mesh.draw_part(device, cmd, part);
+                        Binding::fragment_texture(image, &sampler),
+                    ],
+                )?;
+                let default_kd = if textured { [1.0; 3] } else { [0.8; 3] };
+                let kd = m.and_then(|m| m.diffuse).unwrap_or(default_kd);
+                let ks = m.and_then(|m| m.specular).unwrap_or([0.2; 3]);
+                let ns = m.and_then(|m| m.shininess).unwrap_or(32.0);
+                let o = tex.map(|t| t.options.clone()).unwrap_or_default();
+                materials.push(DrawMaterial {
+                    set,
+                    diffuse: [kd[0], kd[1], kd[2], 1.0],
+                    specular: [ks[0], ks[1], ks[2], ns],
+                    uv_transform: [o.scale[0], o.scale[1], o.offset[0], o.offset[1]],
+                    textured,
+                });
+            }
+            gpu.push((GpuMesh::upload(device, mesh)?, materials));
+        }
+
+        // One pipeline per vertex layout (with and without UVs). Every material's set has the
+        // same bindings, so any of their layouts is compatible with the pipeline's.
+        let mut pipelines: Vec<(bool, GraphicsPipeline)> = Vec::new();
+        for (mesh, materials) in &gpu {
+            if pipelines.iter().any(|(uv, _)| *uv == mesh.has_uvs()) {
+                continue;
+            }
+            let Some(first) = materials.first() else { continue };
+            let bindings = mesh.layout.bindings();
+            let attributes = mesh.layout.descriptions();
+            let set_layouts = [first.set.layout];
+            let vert = if mesh.has_uvs() { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
+            let desc = GraphicsDesc {
+                vertex_bindings: &bindings,
+                vertex_attributes: &attributes,
+                set_layouts: &set_layouts,
+                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                depth_format: Some(OffscreenTarget::DEPTH_FORMAT),
+                // No culling: parvo's assets wind every face counter-clockwise seen from outside,
+                // but files from elsewhere often mix windings (and `--render` takes any file). The
+                // depth test hides the far side; mesh.frag lights back faces from their side.
+                cull_mode: vk::CullModeFlags::NONE,
+                ..GraphicsDesc::new("task 7 mesh", vert, shaders::MESH_FRAG, vk::Format::R8G8B8A8_SRGB)
+            };
+            pipelines.push((mesh.has_uvs(), GraphicsPipeline::new(device, &desc)?));
+        }
+
+        let yaws = |i: usize| if n == 3 { [-30.0, 200.0, -32.0][i] } else { -30.0 };
+        let models: Vec<Mat4> = meshes.iter().enumerate().map(|(i, m)| model_matrix(m, i, n, yaws(i))).collect();
+        Ok(MeshDraw { gpu, pipelines, models, frame_buffer, count: n, device: device.clone() })
+    }
+
+    /// Records, outside a render pass, the frame block replaced by `block` (in the command
+    /// stream, so one buffer serves every frame in flight), then the pass that draws the meshes.
+    fn record(&self, cmd: vk::CommandBuffer, target: &OffscreenTarget, block: &FrameBlock) -> Result<()> {
+        let shaders = vk::PipelineStageFlags2::VERTEX_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER;
+        // The previous frame's shaders must have read the old block before it is overwritten.
+        memory_barrier(
+            &self.device,
+            cmd,
+            (shaders, vk::AccessFlags2::NONE),
+            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+        );
+        // SAFETY: `cmd` is recording outside a render pass; the buffer has TRANSFER_DST usage
+        // and was made from one FrameBlock.
+        unsafe { self.device.raw.cmd_update_buffer(cmd, self.frame_buffer.raw, 0, bytemuck::bytes_of(block)) };
+        // This frame's shaders read what the update wrote.
+        memory_barrier(
+            &self.device,
+            cmd,
+            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+            (shaders, vk::AccessFlags2::UNIFORM_READ),
+        );
+        let device = &self.device;
+        target.record_pass(cmd, Load::Clear(SKY), |cmd| {
+            // Draws grouped by pipeline, each pipeline bound once (the GPU vendors' advice: sort
+            // draws by pipeline); a material change binds only its descriptor set. The surfaces
+            // are opaque and depth-tested, so the order does not change the picture.
+            for (has_uvs, pipeline) in &self.pipelines {
+                pipeline.bind(cmd, None);
+                for (i, (mesh, materials)) in
+                    self.gpu.iter().enumerate().filter(|(_, (mesh, _))| mesh.has_uvs() == *has_uvs)
+                {
+                    mesh.bind(device, cmd);
+                    for part in &mesh.parts {
+                        let m = &materials[part.material.unwrap_or(materials.len() - 1)];
+                        pipeline.bind_set(cmd, m.set.set);
+                        pipeline.push(
+                            cmd,
+                            &Push {
+                                model: self.models[i].to_cols_array_2d(),
+                                diffuse: m.diffuse,
+                                specular: m.specular,
+                                uv_transform: m.uv_transform,
+                                flags: [u32::from(m.textured), 0, 0, 0],
+                            },
+                        );
+                        mesh.draw_part(device, cmd, part);
+                    }
                 }
             }
-        }
+            Ok(())
+        })
+    }
+}
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("0", "the three meshes side by side"),
+    ("1/2/3", "the cube, the sphere or the house alone"),
+    ("r", "back to the picture's camera"),
+    ("drag", "turn the camera around the meshes"),
+    ("wheel", "closer / further"),
+];
+
+/// Task #7 as a scene: the loaded files, which of them is shown, and the camera.
+struct MeshScene {
+    meshes: Vec<MeshObjFile>,
+    /// `None`: all of them side by side; `Some(i)`: file `i` alone.
+    shown: Option<usize>,
+    /// Whether the files are the three assets (so `1`..`3` pick one).
+    assets: bool,
+    draw: MeshDraw,
+    /// `None` until the first drag or wheel: the picture's own camera.
+    orbit: Option<Orbit>,
+    size: (u32, u32),
+    device: Arc<Device>,
+}
+
+impl MeshScene {
+    fn new(device: &Arc<Device>, meshes: Vec<MeshObjFile>, assets: bool, size: (u32, u32)) -> Result<Self> {
+        let refs: Vec<&MeshObjFile> = meshes.iter().collect();
+        let draw = MeshDraw::new(device, &refs, size)?;
+        Ok(MeshScene { meshes, shown: None, assets, draw, orbit: None, size, device: device.clone() })
+    }
+
+    fn rebuild(&mut self) -> Result<()> {
+        let refs: Vec<&MeshObjFile> = match self.shown {
+            Some(i) => vec![&self.meshes[i]],
+            None => self.meshes.iter().collect(),
+        };
+        self.draw = MeshDraw::new(&self.device, &refs, self.size)?;
+        self.orbit = None;
         Ok(())
-    })?;
-    target.read_rgba8()
+    }
+}
+
+impl Scene for MeshScene {
+    fn name(&self) -> &str {
+        "task7_mesh_obj"
+    }
+
+    fn status(&self) -> String {
+        // The files' names without folder and extension: "cube + sphere + house".
+        let stem = |m: &MeshObjFile| {
+            Path::new(m.name()).file_stem().map_or_else(|| m.name().to_string(), |s| s.to_string_lossy().into_owned())
+        };
+        let names: Vec<String> = match self.shown {
+            Some(i) => vec![stem(&self.meshes[i])],
+            None => self.meshes.iter().map(stem).collect(),
+        };
+        let camera = if self.orbit.is_some() { "your camera" } else { "the picture's camera" };
+        format!("{}, {camera}", names.join(" + "))
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        let shown = match key {
+            Key::Char('0') => None,
+            Key::Char(c @ '1'..='3') if self.assets => Some(c as usize - '1' as usize),
+            Key::Char('r') => {
+                self.orbit = None;
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        };
+        self.shown = shown;
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        let (n, size) = (self.draw.count, self.size);
+        self.orbit.get_or_insert_with(|| picture_orbit(n, size)).pointer(input)
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        if self.assets {
+            &["task7_mesh_obj"]
+        } else {
+            &[]
+        }
+    }
+
+    fn show_picture(&mut self, _index: usize) -> Result<()> {
+        self.shown = None;
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        (self.assets && self.shown.is_none() && self.orbit.is_none()).then_some(0)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: vk::Format::R8G8B8A8_SRGB, depth: true }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        Ok(())
+    }
+
+    fn record(&mut self, frame: &mut parvo::scene::Frame<'_>) -> Result<()> {
+        let block = frame_block(self.draw.count, frame.target.size(), self.orbit.as_ref());
+        self.draw.record(frame.cmd, frame.target, &block)
+    }
 }
 
 fn print_stats(mesh: &MeshObjFile) {
@@ -344,27 +532,41 @@ fn print_stats(mesh: &MeshObjFile) {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let args: Args = lesson::parse(CONTROLS);
     if !args.info.is_empty() {
         return if print_info(&args.info, args.crease) { ExitCode::SUCCESS } else { ExitCode::FAILURE };
     }
-    lesson::main(|| {
-        let (files, out_name): (Vec<PathBuf>, String) = match &args.render {
-            Some(f) => {
-                let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
-                (vec![f.clone()], format!("task7_mesh_obj_{stem}.png"))
-            }
-            // Found from the crate root, so the program runs from any folder.
-            None => (ASSETS.iter().map(|a| lesson::asset(a)).collect(), "task7_mesh_obj.png".into()),
-        };
-        let meshes = files.iter().map(|f| load(f, args.crease)).collect::<Result<Vec<_>>>()?;
+    let (files, out_name): (Vec<PathBuf>, String) = match &args.render {
+        Some(f) => {
+            let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
+            (vec![f.clone()], format!("task7_mesh_obj_{stem}.png"))
+        }
+        // Found from the crate root, so the program runs from any folder.
+        None => (ASSETS.iter().map(|a| lesson::asset(a)).collect(), "task7_mesh_obj.png".into()),
+    };
+    let assets = args.render.is_none();
+    let (window, common, size) = (args.window.clone(), args.common.clone(), (args.width, args.height));
+    let crease = args.crease;
+    let load_all = move || -> Result<Vec<MeshObjFile>> {
+        let meshes = files.iter().map(|f| load(f, crease)).collect::<Result<Vec<_>>>()?;
         meshes.iter().for_each(print_stats);
-        let device = args.common.open_device()?;
-        let refs: Vec<&MeshObjFile> = meshes.iter().collect();
-        let img = render(&device, &refs, (args.width, args.height))?;
-        save_png(&args.common.out.join(out_name), &img)?;
-        lesson::finish(&device)
-    })
+        Ok(meshes)
+    };
+    let load_for_window = load_all.clone();
+    lesson::run(
+        window,
+        common,
+        size,
+        |device| MeshScene::new(device, load_for_window()?, assets, size),
+        || {
+            let meshes = load_all()?;
+            let device = args.common.open_device()?;
+            let mut scene = MeshScene::new(&device, meshes, assets, size)?;
+            save_png(&args.common.out.join(out_name), &render_headless(&device, &mut scene, size, 0.0)?)?;
+            drop(scene);
+            lesson::finish(&device)
+        },
+    )
 }
 
 #[cfg(test)]
@@ -377,6 +579,12 @@ mod tests {
     use parvo::measure::metrics::flip_mean;
     use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
     use parvo::MeshObjFile;
+
+    /// Draws `meshes` side by side into a `width`×`height` image (see the module docs).
+    fn render(device: &Arc<Device>, meshes: &[&MeshObjFile], size: (u32, u32)) -> Result<image::RgbaImage> {
+        let mut scene = MeshScene::new(device, meshes.iter().map(|m| (*m).clone()).collect(), false, size)?;
+        render_headless(device, &mut scene, size, 0.0)
+    }
 
     fn root() -> &'static Path {
         Path::new(env!("CARGO_MANIFEST_DIR"))

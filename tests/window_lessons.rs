@@ -356,3 +356,35 @@ fn lesson07_window_follows_keys_and_pictures() {
     assert_shows("07-right", &press(&x, &mut w, "Right", "shader anisotropy x4"), &png(&out, "07_shader_aniso_x4.png"));
     close_and_check(&x, w);
 }
+
+#[test]
+fn task7_window_follows_keys_and_the_camera() {
+    let x = Xvfb::start();
+    let size = ["--width", "300", "--height", "120"];
+    let mut w = window_matches_headless(&x, "task7_mesh_obj", &size, "task7_mesh_obj.png", "cube + sphere + house");
+    let out = scratch("task7-sphere");
+    let sphere = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/sphere.obj");
+    let sphere = sphere.to_string_lossy().into_owned();
+    let mut alone = vec!["--render", &sphere];
+    alone.extend_from_slice(&size);
+    headless("task7_mesh_obj", &alone, &out);
+    // `2` shows the sphere alone, framed as `--render` frames one file.
+    assert_shows(
+        "task7-2",
+        &press(&x, &mut w, "2", "sphere, the picture's camera"),
+        &png(&out, "task7_mesh_obj_sphere.png"),
+    );
+    // A drag turns the camera: the picture changes; `r` brings the picture's camera back.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "150", "60"]);
+    x.xdotool(&["mousedown", "1", "mousemove_relative", "--sync", "40", "0", "mouseup", "1"]);
+    w.wait_for("status: sphere, your camera", PATIENCE);
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "a drag turns the camera");
+    assert_shows(
+        "task7-r",
+        &press(&x, &mut w, "r", "sphere, the picture's camera"),
+        &png(&out, "task7_mesh_obj_sphere.png"),
+    );
+    resize_storm(&x, &w, (240, 160));
+    close_and_check(&x, w);
+}
