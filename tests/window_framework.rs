@@ -224,6 +224,20 @@ fn window_shows_the_headless_pixels_and_survives_keys_and_resizes() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// Captures window `id` until it shows `expected` (or 20 s pass) and returns the last capture:
+/// the X server may show a presented image a little later, and a window being mapped is
+/// painted with its background first.
+fn shown(x: &xvfb::Xvfb, id: u64, expected: &image::RgbaImage) -> image::RgbaImage {
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    loop {
+        let capture = x.settled_capture(id, Duration::from_secs(10));
+        if &capture == expected || std::time::Instant::now() > deadline {
+            return capture;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
 /// The test's half that plays the user: runs on its own thread while the window runs.
 fn drive(x: &xvfb::Xvfb, (w, h): (u32, u32), nearest: &image::RgbaImage, bilinear: &image::RgbaImage) {
     let id: u64 = loop {
@@ -238,16 +252,9 @@ fn drive(x: &xvfb::Xvfb, (w, h): (u32, u32), nearest: &image::RgbaImage, bilinea
             break id;
         }
     };
-    let first = x.settled_capture(id, Duration::from_secs(20));
-    assert_same("framework-nearest", &first, nearest);
-
+    assert_same("framework-nearest", &shown(x, id, nearest), nearest);
     x.key(id, "m");
-    let wait = std::time::Instant::now();
-    let mut after = x.settled_capture(id, Duration::from_secs(20));
-    while after == first && wait.elapsed() < Duration::from_secs(20) {
-        after = x.settled_capture(id, Duration::from_secs(20));
-    }
-    assert_same("framework-bilinear", &after, bilinear);
+    assert_same("framework-bilinear", &shown(x, id, bilinear), bilinear);
 
     // A resize storm: the swapchain and the target follow every size; the last one stays.
     for (sw, sh) in [(200, 120), (50, 40), (300, 200), (120, 90), (160, 100)] {

@@ -115,12 +115,29 @@ fn assert_shows(test: &str, capture: &image::RgbaImage, expected: &image::RgbaIm
     }
 }
 
+/// Waits (up to 20 s) until window `id` shows `expected`, then checks it with
+/// [`assert_shows`]. The lesson prints its status line right after presenting, but the X
+/// server may show the image a little later (lavapipe copies it over the X connection, and a
+/// window being mapped is painted with its background first): a settled capture that does not
+/// match yet is taken again, never accepted with a looser threshold.
+fn expect_window(x: &Xvfb, id: u64, test: &str, expected: &image::RgbaImage) {
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    loop {
+        let capture = x.settled_capture(id, Duration::from_secs(10));
+        let shown = capture.dimensions() == expected.dimensions() && flip_mean(expected, &capture) <= SAME_PICTURE;
+        if shown || std::time::Instant::now() > deadline {
+            return assert_shows(test, &capture, expected);
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
 /// Sends `key` and waits for the status line it causes (the lesson prints one after the first
-/// frame that shows a new setting), then for the picture to settle.
-fn press(x: &Xvfb, w: &mut WindowedLesson, key: &str, status: &str) -> image::RgbaImage {
+/// frame that shows a new setting), then until the window shows `expected`.
+fn press(x: &Xvfb, w: &mut WindowedLesson, key: &str, status: &str, test: &str, expected: &image::RgbaImage) {
     x.key(w.window, key);
     w.wait_for(&format!("status: {status}"), PATIENCE);
-    x.settled_capture(w.window, Duration::from_secs(10))
+    expect_window(x, w.window, test, expected);
 }
 
 /// A resize storm, then the last size: the swapchain and target follow every size, and the
@@ -194,6 +211,7 @@ fn lesson06_window_follows_keys_pictures_and_resizes() {
         png(&out, "06_nearest_mipmap_nearest.png"),
         png(&out, "06_linear_mipmap_nearest.png"),
     );
+    let next = png(&out, "06_nearest_mipmap_linear.png");
     assert!(flip_mean(&nearest, &linear) > 0.05 && flip_mean(&none, &nearest) > 0.05, "neighbouring settings differ");
 
     let x = Xvfb::start();
@@ -203,11 +221,11 @@ fn lesson06_window_follows_keys_pictures_and_resizes() {
     args.extend_from_slice(&common);
     let mut w = WindowedLesson::start(&x, &lesson("06_mipmaps"), &args);
     w.wait_for("status: nearest-mipmap-nearest, mip chain off", PATIENCE);
-    assert_shows("06-start", &x.settled_capture(w.window, Duration::from_secs(10)), &none);
-    assert_shows("06-n", &press(&x, &mut w, "n", "nearest-mipmap-nearest, mip chain on"), &nearest);
-    assert_shows("06-m", &press(&x, &mut w, "m", "linear-mipmap-nearest, mip chain on"), &linear);
-    // → goes to picture 2 of the list (1-based), nearest-mipmap-nearest.
-    assert_shows("06-right", &press(&x, &mut w, "Right", "nearest-mipmap-nearest, mip chain on"), &nearest);
+    expect_window(&x, w.window, "06-start", &none);
+    press(&x, &mut w, "n", "nearest-mipmap-nearest, mip chain on", "06-n", &nearest);
+    press(&x, &mut w, "m", "linear-mipmap-nearest, mip chain on", "06-m", &linear);
+    // The setting is now picture 3 of the list (linear-mipmap-nearest); → goes to picture 4.
+    press(&x, &mut w, "Right", "nearest-mipmap-linear, mip chain on", "06-right", &next);
     resize_storm(&x, &w, (200, 150));
     close_and_check(&x, w);
 }
@@ -253,11 +271,11 @@ fn task6_window_follows_keys_pictures_and_resizes() {
     args.extend_from_slice(&size);
     let mut w = WindowedLesson::start(&x, &lesson("task6_earth"), &args);
     w.wait_for("status: stage c: the Earth, analytic frame", PATIENCE);
-    assert_shows("task6-start", &x.settled_capture(w.window, Duration::from_secs(10)), &c);
-    assert_shows("task6-b", &press(&x, &mut w, "b", "stage b: the normal map, analytic frame"), &b);
-    assert_shows("task6-f", &press(&x, &mut w, "f", "stage b: the normal map, mikktspace frame"), &b2);
+    expect_window(&x, w.window, "task6-start", &c);
+    press(&x, &mut w, "b", "stage b: the normal map, analytic frame", "task6-b", &b);
+    press(&x, &mut w, "f", "stage b: the normal map, mikktspace frame", "task6-f", &b2);
     // → from picture 3 (stage b) wraps round to picture 1, the Earth.
-    assert_shows("task6-right", &press(&x, &mut w, "Right", "stage c: the Earth, mikktspace frame"), &c2);
+    press(&x, &mut w, "Right", "stage c: the Earth, mikktspace frame", "task6-right", &c2);
     // Stage a is two panels: a window twice as wide shows the PNG's two images. The window
     // draws them as two viewports of one pass, the PNG as two images: a handful of pixels
     // differ by one level (float rounding of the shifted viewport), well inside SAME_PICTURE.
@@ -266,8 +284,7 @@ fn task6_window_follows_keys_pictures_and_resizes() {
     w.wait_for("status: stage c: the Earth, derivatives frame", PATIENCE);
     x.key(w.window, "a");
     w.wait_for("status: stage a", PATIENCE);
-    let capture = x.settled_capture(w.window, Duration::from_secs(10));
-    assert_shows("task6-a", &capture, &a);
+    expect_window(&x, w.window, "task6-a", &a);
     resize_storm(&x, &w, (180, 140));
     close_and_check(&x, w);
 }
@@ -287,7 +304,7 @@ fn window_matches_headless(x: &Xvfb, name: &str, args: &[&str], picture: &str, s
     window_args.extend_from_slice(args);
     let mut w = WindowedLesson::start(x, &lesson(name), &window_args);
     w.wait_for(&format!("status: {status}"), PATIENCE);
-    assert_shows(name, &x.settled_capture(w.window, Duration::from_secs(10)), &expected);
+    expect_window(x, w.window, name, &expected);
     w
 }
 
@@ -298,11 +315,7 @@ fn lesson01_window_matches_headless_and_zooms() {
         window_matches_headless(&x, "01_texture_quad", &["--size", "128"], "01_texture_quad.png", "01_texture_quad:");
     let out = scratch("01-linear");
     headless("01_texture_quad", &["--size", "128", "--filter", "linear"], &out);
-    assert_shows(
-        "01-f",
-        &press(&x, &mut w, "f", "01_texture_quad: the slide's UVs, Linear"),
-        &png(&out, "01_texture_quad.png"),
-    );
+    press(&x, &mut w, "f", "01_texture_quad: the slide's UVs, Linear", "01-f", &png(&out, "01_texture_quad.png"));
     // The wheel zooms into the texture around the pointer: the picture changes, the status says so.
     let before = x.settled_capture(w.window, Duration::from_secs(10));
     x.xdotool(&["mousemove", "--window", &w.window.to_string(), "40", "40", "click", "4"]);
@@ -322,7 +335,7 @@ fn lesson05_window_matches_headless_and_follows_keys() {
     headless("05_magnification", &["--size", "64", "--texels", "32"], &out);
     // The right half is drawn through a viewport shifted by 68 pixels: its coordinates are
     // the same up to float rounding, well inside SAME_PICTURE.
-    assert_shows("05-plus", &press(&x, &mut w, "plus", "32x32 texels"), &png(&out, "05_magnification.png"));
+    press(&x, &mut w, "plus", "32x32 texels", "05-plus", &png(&out, "05_magnification.png"));
     close_and_check(&x, w);
 }
 
@@ -351,9 +364,9 @@ fn lesson07_window_follows_keys_and_pictures() {
     let out = scratch("07");
     headless("07_trilinear_anisotropic", &args, &out);
     assert!(flip_mean(&png(&out, "07_trilinear.png"), &png(&out, "07_shader_aniso_x4.png")) > 0.01);
-    assert_shows("07-plus", &press(&x, &mut w, "plus", "hardware anisotropy x2"), &png(&out, "07_hw_aniso_x2.png"));
-    assert_shows("07-h", &press(&x, &mut w, "h", "shader anisotropy x2"), &png(&out, "07_shader_aniso_x2.png"));
-    assert_shows("07-right", &press(&x, &mut w, "Right", "shader anisotropy x4"), &png(&out, "07_shader_aniso_x4.png"));
+    press(&x, &mut w, "plus", "hardware anisotropy x2", "07-plus", &png(&out, "07_hw_aniso_x2.png"));
+    press(&x, &mut w, "h", "shader anisotropy x2", "07-h", &png(&out, "07_shader_aniso_x2.png"));
+    press(&x, &mut w, "Right", "shader anisotropy x4", "07-right", &png(&out, "07_shader_aniso_x4.png"));
     close_and_check(&x, w);
 }
 
@@ -369,22 +382,14 @@ fn task7_window_follows_keys_and_the_camera() {
     alone.extend_from_slice(&size);
     headless("task7_mesh_obj", &alone, &out);
     // `2` shows the sphere alone, framed as `--render` frames one file.
-    assert_shows(
-        "task7-2",
-        &press(&x, &mut w, "2", "sphere, the picture's camera"),
-        &png(&out, "task7_mesh_obj_sphere.png"),
-    );
+    press(&x, &mut w, "2", "sphere, the picture's camera", "task7-2", &png(&out, "task7_mesh_obj_sphere.png"));
     // A drag turns the camera: the picture changes; `r` brings the picture's camera back.
     let before = x.settled_capture(w.window, Duration::from_secs(10));
     x.xdotool(&["mousemove", "--window", &w.window.to_string(), "150", "60"]);
     x.xdotool(&["mousedown", "1", "mousemove_relative", "--sync", "40", "0", "mouseup", "1"]);
     w.wait_for("status: sphere, your camera", PATIENCE);
     assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "a drag turns the camera");
-    assert_shows(
-        "task7-r",
-        &press(&x, &mut w, "r", "sphere, the picture's camera"),
-        &png(&out, "task7_mesh_obj_sphere.png"),
-    );
+    press(&x, &mut w, "r", "sphere, the picture's camera", "task7-r", &png(&out, "task7_mesh_obj_sphere.png"));
     resize_storm(&x, &w, (240, 160));
     close_and_check(&x, w);
 }

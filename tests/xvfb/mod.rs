@@ -29,7 +29,14 @@ impl Xvfb {
     /// Starts `Xvfb :N` on the first free display from 90 up, 24-bit colour (the default
     /// 8-bit screen of `xvfb-run` has no visual a Vulkan swapchain can use).
     pub fn start() -> Xvfb {
-        for n in 90..190 {
+        // Tests of one binary run in parallel: each takes its own numbers, and the lock file
+        // Xvfb writes (holding its process id) proves which server won a display.
+        static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(90);
+        loop {
+            let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            if n >= 190 {
+                break;
+            }
             // A display is taken if its lock file or socket exists (another test, another user).
             if Path::new(&format!("/tmp/.X{n}-lock")).exists() || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
                 continue;
@@ -50,13 +57,13 @@ impl Xvfb {
                 if let Ok(Some(_)) = child.try_wait() {
                     break; // lost a race for this display: try the next one
                 }
-                if Path::new(&socket).exists() {
+                let lock = std::fs::read_to_string(format!("/tmp/.X{n}-lock")).unwrap_or_default();
+                if Path::new(&socket).exists() && lock.trim() == child.id().to_string() {
                     return Xvfb { child: Some(child), display };
                 }
                 std::thread::sleep(Duration::from_millis(50));
             }
-            let _ = child.kill();
-            let _ = child.wait();
+            stop(&mut child);
         }
         panic!("no free X display between :90 and :189 for Xvfb");
     }
@@ -117,10 +124,25 @@ impl Xvfb {
 impl Drop for Xvfb {
     fn drop(&mut self) {
         if let Some(child) = self.child.as_mut() {
-            let _ = child.kill();
-            let _ = child.wait();
+            stop(child);
         }
     }
+}
+
+/// Stops an X server with SIGTERM, so it removes its lock file and socket (SIGKILL, what
+/// `Child::kill` sends, would leave them, and the display would look taken to the next test);
+/// SIGKILL only if it has not gone after two seconds.
+fn stop(child: &mut Child) {
+    let _ = Command::new("kill").arg(child.id().to_string()).status();
+    let deadline = Instant::now() + Duration::from_secs(2);
+    while Instant::now() < deadline {
+        if let Ok(Some(_)) = child.try_wait() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }
 
 fn run_tool(tool: &str, display: &str, args: &[&str]) -> String {
