@@ -46,7 +46,7 @@ use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::mesh_obj::gpu_mesh::{load_srgb_texture_with_mips, upload_srgb_with_mips};
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
 use parvo::scene::{render_headless, Key, Pointer, Scene, TargetDesc};
-use parvo::vulkan::commands::memory_barrier;
+use parvo::vulkan::commands::update_uniforms;
 use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
 use parvo::{vk, Binding, Buffer, DescriptorSet, Device, GpuMesh, GraphicsDesc, GraphicsPipeline, Image};
@@ -342,24 +342,7 @@ impl MeshDraw {
     /// Records, outside a render pass, the frame block replaced by `block` (in the command
     /// stream, so one buffer serves every frame in flight), then the pass that draws the meshes.
     fn record(&self, cmd: vk::CommandBuffer, target: &OffscreenTarget, block: &FrameBlock) -> Result<()> {
-        let shaders = vk::PipelineStageFlags2::VERTEX_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER;
-        // The previous frame's shaders must have read the old block before it is overwritten.
-        memory_barrier(
-            &self.device,
-            cmd,
-            (shaders, vk::AccessFlags2::NONE),
-            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
-        );
-        // SAFETY: `cmd` is recording outside a render pass; the buffer has TRANSFER_DST usage
-        // and was made from one FrameBlock.
-        unsafe { self.device.raw.cmd_update_buffer(cmd, self.frame_buffer.raw, 0, bytemuck::bytes_of(block)) };
-        // This frame's shaders read what the update wrote.
-        memory_barrier(
-            &self.device,
-            cmd,
-            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
-            (shaders, vk::AccessFlags2::UNIFORM_READ),
-        );
+        update_uniforms(&self.device, cmd, &self.frame_buffer, block);
         let device = &self.device;
         target.record_pass(cmd, Load::Clear(SKY), |cmd| {
             // Draws grouped by pipeline, each pipeline bound once (the GPU vendors' advice: sort

@@ -20,7 +20,7 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::geometry::sphere::SphereMesh;
 use crate::vulkan::buffer::Buffer;
-use crate::vulkan::commands::memory_barrier;
+use crate::vulkan::commands::update_uniforms;
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
 use crate::vulkan::image::Image;
@@ -125,30 +125,9 @@ impl SpherePass {
     }
 
     /// Records, outside a render pass, the replacement of the uniform block by `uniforms`
-    /// (the same type the pass was made with), with the barriers that order it after the
-    /// previous frame's reads and before this frame's. 65,536 bytes at most
-    /// (`vkCmdUpdateBuffer`'s limit; parvo's blocks are a few hundred).
+    /// (the same type the pass was made with): [`update_uniforms`], with its two barriers.
     pub fn update_uniforms<T: bytemuck::Pod>(&self, cmd: vk::CommandBuffer, uniforms: &T) {
-        let shaders = vk::PipelineStageFlags2::VERTEX_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER;
-        // Write-after-read: the previous frame's shaders must have read the old block before
-        // the update overwrites it (an execution dependency; nothing needs to be made visible).
-        memory_barrier(
-            &self.device,
-            cmd,
-            (shaders, vk::AccessFlags2::NONE),
-            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
-        );
-        // SAFETY: `cmd` is recording outside a render pass; the buffer has TRANSFER_DST usage
-        // and holds at least size_of::<T>() bytes (it was made from a T).
-        unsafe { self.device.raw.cmd_update_buffer(cmd, self.uniforms.raw, 0, bytemuck::bytes_of(uniforms)) };
-        // Read-after-write: the update (a transfer) must land before this frame's shaders
-        // read the block.
-        memory_barrier(
-            &self.device,
-            cmd,
-            (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
-            (shaders, vk::AccessFlags2::UNIFORM_READ),
-        );
+        update_uniforms(&self.device, cmd, &self.uniforms, uniforms);
     }
 
     /// Records the draw, inside a render pass whose colour format is the pass's.

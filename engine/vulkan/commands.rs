@@ -75,3 +75,34 @@ pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, area: vk::Rect2D) {
         device.raw.cmd_set_scissor(cmd, 0, &[area]);
     }
 }
+
+/// Replaces the start of the uniform buffer `buffer` (made with `TRANSFER_DST` usage) by
+/// `value`, inside the command buffer and outside a render pass, with the two barriers that
+/// make it safe: after the previous frame's vertex and fragment shaders have read the old
+/// block, and before this frame's read the new one. Because the update travels in the command
+/// stream, one buffer serves every frame in flight; a CPU write into mapped memory would race
+/// the frame the GPU is still drawing. At most 65,536 bytes (`vkCmdUpdateBuffer`'s limit).
+pub fn update_uniforms<T: bytemuck::Pod>(device: &Device, cmd: vk::CommandBuffer, buffer: &Buffer, value: &T) {
+    let shaders = vk::PipelineStageFlags2::VERTEX_SHADER | vk::PipelineStageFlags2::FRAGMENT_SHADER;
+    // Write-after-read: the previous frame's shaders must have read the old block before the
+    // update overwrites it (an execution dependency; nothing needs to be made visible).
+    memory_barrier(
+        device,
+        cmd,
+        (shaders, vk::AccessFlags2::NONE),
+        (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+    );
+    let bytes = bytemuck::bytes_of(value);
+    let size = (bytes.len() as u64).min(buffer.size);
+    // SAFETY: `cmd` is recording outside a render pass; the caller made `buffer` with
+    // TRANSFER_DST usage; at most the buffer's size is written (the update's size must be a
+    // multiple of 4, which every std140 block is).
+    unsafe { device.raw.cmd_update_buffer(cmd, buffer.raw, 0, &bytes[..size as usize]) };
+    // Read-after-write: the update (a transfer) must land before this frame's shaders read it.
+    memory_barrier(
+        device,
+        cmd,
+        (vk::PipelineStageFlags2::ALL_TRANSFER, vk::AccessFlags2::TRANSFER_WRITE),
+        (shaders, vk::AccessFlags2::UNIFORM_READ),
+    );
+}
