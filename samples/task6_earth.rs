@@ -23,10 +23,17 @@
 //!   specular highlight on the oceans only (the water mask).
 //!
 //! It also writes the normal map it generated from the height map,
-//! `task6_earth_normal_map.png`, and prints its mean blue. All three textures get a full mip
-//! chain built on the CPU (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the
-//! normal map averaged and renormalised, the mask averaged) and are sampled trilinearly, so
-//! the coastlines towards the limb, where one pixel covers many texels, do not alias.
+//! `task6_earth_normal_map.png`, and prints its mean blue. Its slopes come from a
+//! fourth-order stencil whose east-west baseline matches the north-south one at every
+//! latitude (`--stencil`, `parvo::shading::stencil`): the same relief east-west and
+//! north-south. All three textures get a full mip chain built on the CPU
+//! (`parvo::texture::mip_chain`: sRGB colour averaged in linear light, the normal map averaged
+//! and renormalised, the mask averaged), made and uploaded a few rows at a time
+//! (`parvo::texture::upload_streamed`), and are sampled trilinearly, so the coastlines towards
+//! the limb, where one pixel covers many texels, do not alias. The normal map's levels also
+//! keep how much the normals inside them disagree, and the shader turns that into a wider
+//! highlight and a softer diffuse term (Toksvig; `--normal-mips`,
+//! `parvo::shading::normal_mips`), so distant mountains keep their shading.
 //!
 //! **Errata.** The slide's encoding formula (R, G, B) = ((x, y, z) − 1) / 2 is wrong; it is
 //! ((x, y, z) + 1) / 2 (see `parvo::shading::normal_map`). The slide's frame t = cross(n, (1,1,1)) is
@@ -59,6 +66,15 @@
 //! * `--no-mipmaps --width 300 --height 300`: level 0 only; the coastlines and the relief
 //!   near the limb break into noise (one pixel now covers about three colour texels at the
 //!   centre, and the bilinear filter reads only four of them).
+//! * `--width 400 --height 400`: the program says the colour map now starts at level 1
+//!   (2048×1024): no pixel covers fewer than 2.2 of its texels, so level 0 would never be
+//!   read and is not uploaded (`EarthView::top_level`; `--full-resolution` keeps it).
+//! * `--stencil wide_k`: the normal map as it was made before, east-west slopes over twice
+//!   the north-south distance near the equator; the Himalaya's east-west ridges soften.
+//! * `--land-specular 0.5 --distance 4.8 --sun-lat 45 --sun-lon 96`: glossy land seen from
+//!   afar with the sun glinting on Tibet; then add `--normal-mips renormalize` and watch the
+//!   highlight break into sparkles (each mip texel lit as one flat mirror) or
+//!   `--normal-mips lean` for the anisotropic lobe.
 
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -316,15 +332,19 @@ fn run(args: Args) -> Result<()> {
     let textures = &scene.textures;
     println!(
         "normal map {}x{} at exaggeration {}: mean blue {:.4} (1 = every texel flat; normal maps are blue because most of a surface is nearly flat)",
-        textures.normal_map.width,
-        textures.normal_map.height,
+        textures.normal_map_rgba.width(),
+        textures.normal_map_rgba.height(),
         opts.exaggeration,
-        textures.normal_map.mean_blue()
+        textures.mean_blue
     );
     println!(
-        "mip chains of the normal map, colour and water mask built on the CPU in {:.0} ms{}",
+        "mip chains of the normal map, colour and water mask built and uploaded in {:.0} ms{}; colour from level {} ({}x{}), water mask from level {} (the finest levels this view reads)",
         textures.mip_ms,
-        if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" }
+        if opts.mipmaps { "" } else { " (not sampled: --no-mipmaps)" },
+        textures.colour_top_level,
+        textures.colour.desc.extent.width,
+        textures.colour.desc.extent.height,
+        textures.water_top_level
     );
     lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
     println!("tangent frame: {}", opts.frame.name());
@@ -345,7 +365,12 @@ fn run(args: Args) -> Result<()> {
 fn main() -> ExitCode {
     let args: Args = lesson::parse(CONTROLS);
     let (window, common, view) = (args.window.clone(), args.common.clone(), args.view.clone());
-    lesson::run(window, common, (view.width, view.height), |device| EarthScene::new(device, &view), || run(args))
+    // The window can be made larger and come closer than the picture's view: it uploads the
+    // colour map and the water mask from their level 0 (`--full-resolution`). The levels a
+    // view never reads change none of its pixels, so the window still shows the PNG's.
+    let window_view = EarthView { full_resolution: true, ..view.clone() };
+    let size = (view.width, view.height);
+    lesson::run(window, common, size, |device| EarthScene::new(device, &window_view), || run(args))
 }
 
 #[cfg(test)]
@@ -394,32 +419,57 @@ mod tests {
         assert_clean(&device);
     }
 
-    /// Every texture goes up with its whole mip chain, level for level as the CPU built it, and
+    /// Every texture goes up with its whole mip chain, level for level as the CPU built it (the
+    /// streamed upload makes the same bytes as `MipChain::build`), the mask as its red channel;
+    /// a view that reads no fine levels gets the same chain from its first needed level; and
     /// the normal map's small levels are renormalised (a plain average would shorten them).
     #[test]
     fn earth_textures_are_uploaded_with_full_mip_chains() {
         use parvo::texture::mip_chain::{self, FilterMode, MipChain};
         let device = lavapipe();
         let opts = small(64, 64);
-        let textures = load_textures(&device, &opts).unwrap();
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..opts.clone() }).unwrap();
+        // At 64×64 a pixel covers about 14 colour texels at the least (0.0143 radians of arc at
+        // the centre, 686 texels per radian): the chain can start at level 3 (8 texels, less 5 %).
+        let reduced = load_textures(&device, &opts).unwrap();
+        assert_eq!((reduced.colour_top_level, reduced.water_top_level), (3, 2));
         let assets = std::path::Path::new(ASSETS);
         let colour = parvo::texture::load_rgba8(&assets.join("earth-blue-marble.jpg")).unwrap();
         let water = parvo::texture::load_rgba8(&assets.join("earth-water.png")).unwrap();
+        let red = |rgba: &[u8]| rgba.iter().step_by(4).copied().collect::<Vec<u8>>();
         let cases = [
-            (&textures.normal_map_image, &textures.normal_map_rgba, FilterMode::NormalMap, 12),
-            (&textures.colour, &colour, FilterMode::Srgb, 13),
-            (&textures.water, &water, FilterMode::Unorm, 11),
+            (
+                &textures.normal_map_image,
+                &textures.normal_map_image,
+                0,
+                &textures.normal_map_rgba,
+                FilterMode::NormalMap,
+                12,
+            ),
+            (&textures.colour, &reduced.colour, 3, &colour, FilterMode::Srgb, 13),
+            (&textures.water, &reduced.water, 2, &water, FilterMode::Unorm, 11),
         ];
         let read =
             |image, level| mip_chain::read_level(&device, image, level, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL);
-        for (image, level0, mode, levels) in cases {
+        for (image, reduced_image, top, level0, mode, levels) in cases {
+            let name = &image.desc.name;
+            // The mask is one channel: compare with the chain's red channel.
+            let want = |bytes: Vec<u8>| if image.desc.format == vk::Format::R8_UNORM { red(&bytes) } else { bytes };
             // 2048×1024: 12 levels; 4096×2048: 13; 1600×800: 11 (floor(log2(1600)) + 1).
-            assert_eq!(image.desc.mip_levels, levels, "{}", image.desc.name);
-            assert_eq!(read(image, 0).unwrap(), level0.as_raw().as_slice(), "{}: level 0", image.desc.name);
+            assert_eq!(image.desc.mip_levels, levels, "{name}");
+            assert_eq!(read(image, 0).unwrap(), want(level0.as_raw().clone()), "{name}: level 0");
             let chain = MipChain::build(level0.as_raw(), [level0.width(), level0.height(), 1], mode).unwrap();
             for level in [3, levels - 1] {
                 let got = read(image, level).unwrap();
-                assert_eq!(got, chain.level_bytes(level as usize), "{}: level {level}", image.desc.name);
+                assert_eq!(got, want(chain.level_bytes(level as usize)), "{name}: level {level}");
+            }
+            assert_eq!(reduced_image.desc.mip_levels, levels - top, "{name}: reduced");
+            for level in [0, levels - top - 1] {
+                let got = read(reduced_image, level).unwrap();
+                // Level 0 goes up as given; the others as the chain encodes them.
+                let l = (level + top) as usize;
+                let expected = if l == 0 { level0.as_raw().clone() } else { chain.level_bytes(l) };
+                assert_eq!(got, want(expected), "{name}: reduced level {level}");
             }
         }
         // Level 4 of the normal map (128×64, each texel the mean of 16×16): unit vectors to 8-bit
@@ -438,7 +488,37 @@ mod tests {
             longest_miss <= 3f32.sqrt() / 255.0 + 1e-5,
             "normal map level 4: a texel is {longest_miss} off unit length"
         );
-        drop(textures);
+        drop((textures, reduced));
+        assert_clean(&device);
+    }
+
+    /// Issue 12: leaving out the levels a view never reads loses nothing visible. At each
+    /// size stage c rendered from textures that start at the view's first needed level
+    /// (`EarthView::top_level`) is compared with stage c from the whole chains (stage b reads
+    /// only the normal map, which is always whole).
+    ///
+    /// The levels left out are exactly those no pixel's footprint reaches, and the GPU picks a
+    /// level from the footprint relative to the texture's size, so the reduced render reads the
+    /// same texels with the same weights: measured identical (mean FLIP 0 over the disc) at 400,
+    /// 256 and 128 pixels on lavapipe, where the colour map starts at level 1, 1 and 2. Leaving
+    /// out one level more measured 0.0077, 0.0014 and 0.0017; 0.0005 catches that and leaves
+    /// room for another CPU's rounding in a few pixels.
+    #[test]
+    fn leaving_out_unread_levels_loses_nothing_visible() {
+        use parvo::measure::metrics::flip_mean_where;
+        let device = lavapipe();
+        let whole = load_textures(&device, &EarthView { full_resolution: true, ..EarthView::DEFAULT }).unwrap();
+        for (size, top) in [(400, 1), (256, 1), (128, 2)] {
+            let opts = small(size, size);
+            let reduced = load_textures(&device, &opts).unwrap();
+            assert_eq!(reduced.colour_top_level, top, "{size} px");
+            let want = render_stage(&device, &opts, &whole, Output::Earth).unwrap();
+            let got = render_stage(&device, &opts, &reduced, Output::Earth).unwrap();
+            let flip = flip_mean_where(&want, &got, |x, y| opts.in_disc(x, y, 0.0));
+            eprintln!("{size} px: colour from level {top}, mean FLIP over the disc {flip:.5}");
+            assert!(flip < 0.0005, "{size} px: mean FLIP {flip}");
+        }
+        drop(whole);
         assert_clean(&device);
     }
 
@@ -449,8 +529,8 @@ mod tests {
     /// and is left out) the trilinear picture is clearly closer to it in linear light than the
     /// picture that reads level 0 only.
     ///
-    /// Measured on lavapipe at 256×256: RMS 0.0119 against 0.0185. A perceptual metric hardly
-    /// tells them apart (mean FLIP 0.0272 against 0.0275): trilinear filtering also blurs a
+    /// Measured on lavapipe at 256×256: RMS 0.0130 against 0.0202. A perceptual metric hardly
+    /// tells them apart (mean FLIP 0.0258 against 0.0289): trilinear filtering also blurs a
     /// little more than the box, and FLIP counts blur about as it counts aliasing.
     #[test]
     fn mipmaps_bring_stage_c_closer_to_a_supersampled_render() {
@@ -458,7 +538,8 @@ mod tests {
         use parvo::{FilterMode, MipChain};
         let device = lavapipe();
         let opts = small(256, 256);
-        let textures = load_textures(&device, &opts).unwrap();
+        // Level 0 of every texture: the references below read it.
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..opts.clone() }).unwrap();
         let render = |o: &EarthView| render_stage(&device, o, &textures, Output::Earth).unwrap();
         let mipmapped = render(&opts);
         let level0_only = render(&EarthView { mipmaps: false, ..opts.clone() });
@@ -590,6 +671,62 @@ mod tests {
         // Around the singular point the slide's frame spins through every angle.
         assert!(stats[&TangentFrame::Slide].0.max_deg > 90.0);
         drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Issue 13: far away, the default normal-map mip scheme (Toksvig) is closer to the truth
+    /// than renormalised averages. The truth is the same shading from level 0 with 64 samples
+    /// per pixel; the scene is the report's far view (glossy land, the sun glinting on the
+    /// Himalaya), FLIP over the disc.
+    ///
+    /// Measured on lavapipe at 160×160: Toksvig 0.0610 against renormalised 0.0798 (0.76 of it;
+    /// 0.70 at the report's 400×400). 0.85 leaves room for other CPUs' rounding, which moves
+    /// both alike; a scheme that throws the spread away again gives a ratio near 1.
+    #[test]
+    fn the_default_normal_mips_beat_renormalised_averages_far_away() {
+        use parvo::measure::metrics::flip_mean_where;
+        use parvo::scenes::earth::render_supersampled;
+        use parvo::shading::normal_mips::NormalMips;
+        let device = lavapipe();
+        let [_, _, (_, far)] = EarthView::mip_views(160);
+        // The truth samples level 0 of every texture.
+        let textures = load_textures(&device, &EarthView { full_resolution: true, ..far.clone() }).unwrap();
+        let flip = |mips| {
+            let v = EarthView { normal_mips: mips, ..far.clone() };
+            let truth = render_supersampled(&device, &v, &textures, Output::Earth, 8).unwrap();
+            let img = render_stage(&device, &v, &textures, Output::Earth).unwrap();
+            flip_mean_where(&truth, &img, |x, y| v.in_disc(x, y, 0.0))
+        };
+        let (chosen, renormalised) = (flip(NormalMips::DEFAULT), flip(NormalMips::Renormalize));
+        eprintln!(
+            "far view, FLIP over the disc: {} {chosen:.4}, renormalize {renormalised:.4}",
+            NormalMips::DEFAULT.name()
+        );
+        assert!(chosen < 0.85 * renormalised, "{chosen} is not clearly below renormalised {renormalised}");
+        drop(textures);
+        assert_clean(&device);
+    }
+
+    /// Every mip scheme draws both stages with validation clean, and asking for LEAN from
+    /// textures loaded without its moments is an error that says what to do, not a panic.
+    #[test]
+    fn every_normal_mip_scheme_renders() {
+        use parvo::shading::normal_mips::NormalMips;
+        let device = lavapipe();
+        let opts = EarthView { normal_mips: NormalMips::Lean, land_specular: 0.5, ..small(64, 64) };
+        let textures = load_textures(&device, &opts).unwrap();
+        for mips in NormalMips::ALL {
+            let v = EarthView { normal_mips: mips, ..opts.clone() };
+            for output in [Output::Relief, Output::Earth] {
+                let img = render_stage(&device, &v, &textures, output).unwrap();
+                let lit = img.pixels().filter(|p| p[0] > 40).count();
+                assert!(lit > 500, "{} {output:?}: only {lit} lit pixels", mips.name());
+            }
+        }
+        let plain = load_textures(&device, &small(64, 64)).unwrap();
+        let err = render_stage(&device, &opts, &plain, Output::Earth).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(err.contains("normal_mips = lean"), "{err}");
+        drop((textures, plain));
         assert_clean(&device);
     }
 

@@ -1,18 +1,26 @@
 //! What every lesson shares: command-line options, opening the device, writing PNGs safely
 //! and turning any error (or validation message) into a clear message and exit status 1.
 
+#[cfg(feature = "cli")]
 mod window_args;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+#[cfg(feature = "cli")]
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::vulkan::device::{Device, DeviceConfig};
+use crate::vulkan::device::Device;
+#[cfg(feature = "cli")]
+use crate::vulkan::device::DeviceConfig;
+#[cfg(feature = "cli")]
 use crate::vulkan::instance::Validation;
+#[cfg(feature = "cli")]
 pub use window_args::{parse, run, PresentModeArg, WindowArgs};
 
-/// Options every lesson accepts (flatten them into the lesson's own `clap` struct).
+/// Options every lesson accepts (flatten them into the lesson's own `clap` struct). Needs the
+/// `cli` feature (on by default).
+#[cfg(feature = "cli")]
 #[derive(Clone, Debug, clap::Args)]
 pub struct CommonArgs {
     /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
@@ -25,6 +33,7 @@ pub struct CommonArgs {
     pub out: PathBuf,
 }
 
+#[cfg(feature = "cli")]
 impl CommonArgs {
     /// Opens the chosen device (validation on whenever the layer is installed).
     pub fn open_device(&self) -> Result<Arc<Device>> {
@@ -34,6 +43,7 @@ impl CommonArgs {
 
 /// Options every report program (`samples/report_*.rs`, `make report`) accepts: the same
 /// device choice as a lesson, and a folder for its CSV, Markdown and plots.
+#[cfg(feature = "cli")]
 #[derive(Clone, Debug, clap::Args)]
 pub struct ReportArgs {
     /// Vulkan device to use: an index or a name fragment such as `lavapipe` or `nvidia`.
@@ -45,6 +55,7 @@ pub struct ReportArgs {
     pub out: PathBuf,
 }
 
+#[cfg(feature = "cli")]
 impl ReportArgs {
     /// Opens the chosen device with validation off unless `PARVO_VALIDATION` says otherwise:
     /// reports time the driver, and the layer's own work would be timed with it.

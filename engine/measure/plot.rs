@@ -120,7 +120,7 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
                     .map_err(|e| fail(e.to_string()))?;
             }
             // Series after the eighth reuse a colour; a different marker tells them apart.
-            if (i / COLOURS.len()) % 2 == 0 {
+            if (i / COLOURS.len()).is_multiple_of(2) {
                 chart
                     .draw_series(p.iter().map(|&q| Circle::new(q, 5, colour.filled())))
                     .map_err(|e| fail(e.to_string()))?;
@@ -133,7 +133,7 @@ pub fn write_png(path: &Path, spec: &PlotSpec<'_>, series: &[Series]) -> Result<
         for (i, s) in series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
             let y = 60 + 24 * i as i32;
-            let marker: DynElement<BitMapBackend, (i32, i32)> = if (i / COLOURS.len()) % 2 == 0 {
+            let marker: DynElement<BitMapBackend, (i32, i32)> = if (i / COLOURS.len()).is_multiple_of(2) {
                 Circle::new((12, y), 5, colour.filled()).into_dyn()
             } else {
                 TriangleMarker::new((12, y), 6, colour.filled()).into_dyn()
