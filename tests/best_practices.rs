@@ -88,13 +88,17 @@ fn every_lesson_passes_best_practices_with_the_nvidia_and_amd_checks() {
     let dir = examples_dir();
     let names = lessons();
     assert!(names.len() >= 11, "expected lessons 01..09 and the two tasks in samples/, found {names:?}");
-    let sources = [root().join("samples"), root().join("engine"), root().join("shaders-glsl")]
+    // What every lesson program is built from: the engine and the shaders. The allow list is
+    // read at run time. Each program also depends on its own file, and only on that one of
+    // samples/: cargo leaves a lesson's program alone when another lesson's file changes.
+    let shared = [root().join("engine"), root().join("shaders-glsl")]
         .iter()
         .map(|d| newest(d))
-        .chain(std::fs::metadata(root().join("validation-allow.txt")).and_then(|m| m.modified()))
         .max()
         .unwrap_or(SystemTime::UNIX_EPOCH);
     for name in &names {
+        let own = std::fs::metadata(root().join("samples").join(format!("{name}.rs"))).and_then(|m| m.modified());
+        let sources = own.map_or(shared, |t| t.max(shared));
         let bin = dir.join(name);
         let built = std::fs::metadata(&bin).and_then(|m| m.modified()).unwrap_or_else(|_| {
             panic!(
