@@ -1,6 +1,9 @@
 //! What every lesson shares: command-line options, opening the device, writing PNGs safely
 //! and turning any error (or validation message) into a clear message and exit status 1.
 
+#[cfg(feature = "cli")]
+mod window_args;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 #[cfg(feature = "cli")]
@@ -12,6 +15,8 @@ use crate::vulkan::device::Device;
 use crate::vulkan::device::DeviceConfig;
 #[cfg(feature = "cli")]
 use crate::vulkan::instance::Validation;
+#[cfg(feature = "cli")]
+pub use window_args::{parse, run, PresentModeArg, WindowArgs};
 
 /// Options every lesson accepts (flatten them into the lesson's own `clap` struct). Needs the
 /// `cli` feature (on by default).
