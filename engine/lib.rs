@@ -33,6 +33,7 @@ pub mod mesh_obj;
 pub mod scene;
 pub mod scenes;
 pub mod shading;
+pub mod text;
 pub mod texture;
 pub mod vulkan;
 #[cfg(feature = "window")]

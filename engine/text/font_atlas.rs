@@ -1,5 +1,6 @@
-//! A font atlas: every glyph the overlay can write, rasterised once into one small
-//! one-channel texture, with where each glyph lies in it and how far the pen moves after it.
+//! A font atlas: every glyph the overlay and the picture labels can write, rasterised once
+//! into one small one-channel texture, with where each glyph lies in it and how far the pen
+//! moves after it.
 //!
 //! Text on the GPU is a textured-quad problem. Rasterising a font (curves to coverage) is
 //! slow, so it happens once on the CPU (ab_glyph, from DejaVu Sans embedded from

@@ -19,7 +19,6 @@
 //! one copy of the picture per frame, small next to drawing it.
 
 mod app;
-pub mod font_atlas;
 pub mod frames;
 pub mod overlay;
 pub mod surface;

@@ -1,5 +1,5 @@
 //! The status overlay: a few lines of text drawn over the picture, from the font atlas
-//! (`font_atlas.rs`) uploaded as an `R8_UNORM` texture.
+//! (`engine/text/font_atlas.rs`) uploaded as an `R8_UNORM` texture.
 //!
 //! Each character is one quad (two triangles, six vertices) whose texture coordinates select
 //! its glyph in the atlas; a dark translucent box behind the lines keeps them readable on any
@@ -16,6 +16,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::Result;
+use crate::text::font_atlas::FontAtlas;
 use crate::texture;
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
@@ -25,7 +26,6 @@ use crate::vulkan::offscreen::{Load, OffscreenTarget};
 use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::{Sampler, SamplerDesc};
 use crate::vulkan::shaders;
-use crate::window::font_atlas::FontAtlas;
 use crate::window::frames::FRAMES_IN_FLIGHT;
 
 /// One overlay vertex: where (pixels), which atlas texel (normalised) and what colour.
