@@ -31,11 +31,15 @@
 //!   blue, …) and `linear-mipmap-nearest`: sharp bands where the level switches (the slide's
 //!   "visible boundary between mip levels"). `06_tinted_trilinear.png`: the same with
 //!   `linear-mipmap-linear`, where the bands blend smoothly.
-//! - `out/06_flicker.png`: flicker in a still picture: how much each pixel changes when the
-//!   camera moves forward by about one texel, without mipmaps (left: the far plane
-//!   sparkles) and with trilinear (right: almost black).
+//! - `out/06_flicker.gif`: flicker as motion, the camera moving forward about one texel a
+//!   frame: without mipmaps (left) the far plane sparkles, with trilinear (right) it glides.
+//! - `out/06_flicker.png`: the same in a still picture: how much each pixel changes between
+//!   two frames about one texel apart (×4). Without mipmaps the far half changes everywhere;
+//!   with trilinear the far half is almost black, and only near the camera, where a texel
+//!   covers several pixels and really moves by about a pixel, both change.
 //! - `out/06_chain_256x64.png`: the slide's non-square 256×64 chain, read back from the GPU
-//!   level by level and laid side by side (256×64, 128×32, …, 2×1, 1×1).
+//!   level by level (256×64, 128×32, …, 2×1, 1×1), each enlarged with nearest filtering so
+//!   even the last level is visible, its size written under it.
 //!
 //! ## In a window
 //! `--window` shows the plane live, the camera moving slowly forward, so the flicker of the
@@ -69,6 +73,7 @@ use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDe
 use parvo::scenes::plane::{
     plane_texture, plane_texture_image, PlaneCamera, PlanePass, PlaneScene, Shading, PLANE_FORMAT,
 };
+use parvo::text::label;
 use parvo::texture::mip_chain::{self, FilterMode, MipChain};
 use parvo::texture::{blit_chain, MipGen};
 use parvo::{texture, vk, DescriptorSet, Device, Image, Result, Sampler, SamplerDesc};
@@ -192,19 +197,22 @@ fn tinted_levels(chain: &MipChain) -> Vec<Vec<u8>> {
     tinted.to_bytes()
 }
 
-/// The slide's chain laid out left to right at natural size, 2-pixel gaps, on dark grey.
-fn chain_strip(levels: &[(u32, u32, Vec<u8>)]) -> image::RgbaImage {
-    let width: u32 = levels.iter().map(|l| l.0 + 2).sum::<u32>() + 2;
-    let height = levels.iter().map(|l| l.1).max().unwrap_or(1) + 4;
-    let mut strip = image::RgbaImage::from_pixel(width, height, image::Rgba([48, 48, 48, 255]));
-    let mut x0 = 2;
+/// The slide's chain, level by level: each level enlarged with nearest filtering (every texel
+/// a block of k×k pixels, k as large as fits 256×64) so even the 1×1 level can be seen, with
+/// its size and the enlargement written under it, three levels a row.
+fn chain_picture(levels: &[(u32, u32, Vec<u8>)]) -> Result<image::RgbaImage> {
+    let mut cells = Vec::new();
     for (w, h, bytes) in levels {
-        if let Some(level) = image::RgbaImage::from_raw(*w, *h, bytes.clone()) {
-            image::imageops::overlay(&mut strip, &level, i64::from(x0), 2);
-        }
-        x0 += w + 2;
+        let level = image::RgbaImage::from_raw(*w, *h, bytes.clone())
+            .ok_or_else(|| parvo::Error::invalid("chain level", format!("{} bytes for {w}x{h}", bytes.len())))?;
+        let k = (256 / w).min(64 / h).max(1);
+        let big = image::imageops::resize(&level, w * k, h * k, image::imageops::FilterType::Nearest);
+        let mut cell = image::RgbaImage::from_pixel(256, 64, image::Rgba([48, 48, 48, 255]));
+        image::imageops::replace(&mut cell, &big, i64::from((256 - w * k) / 2), i64::from((64 - h * k) / 2));
+        let caption = if k == 1 { format!("{w}×{h}") } else { format!("{w}×{h}, shown ×{k}") };
+        cells.push(label::captioned_below(&cell, &[&caption])?);
     }
-    strip
+    Ok(lesson::grid(&cells.iter().collect::<Vec<_>>(), 3))
 }
 
 /// A 256×64 texture for the non-square chain: a hue ramp across, bars every 16 texels.
@@ -293,6 +301,47 @@ fn flicker(
     Ok((diff, far.0 / far.1.max(1) as f64))
 }
 
+/// The still flicker picture: the per-pixel change without mipmaps and with trilinear side by
+/// side, labelled (unless `bare`: the picture as the window would show it).
+fn flicker_picture(none: &image::RgbaImage, tri: &image::RgbaImage, bare: bool) -> Result<image::RgbaImage> {
+    if bare {
+        return Ok(lesson::grid(&[none, tri], 2));
+    }
+    let grid = label::labelled_grid(&[(none, "no mipmaps"), (tri, "trilinear (mode 4)")], 2)?;
+    label::captioned_below(&grid, &["change of each pixel (×4) when the camera moves about one texel forward"])
+}
+
+/// `frames` frames of the plane seen from a camera moving forward by about one texel (0.01
+/// world units) a frame from `start`, without mipmaps (left) and with trilinear (right): the
+/// far plane sparkles on the left and glides on the right. One scene per filter, made once;
+/// only the camera changes from frame to frame.
+fn flicker_animation(
+    device: &Arc<Device>,
+    texture: &Arc<Image>,
+    size: (u32, u32),
+    start: PlaneCamera,
+    frames: u32,
+) -> Result<Vec<image::RgbaImage>> {
+    let repeat = vk::SamplerAddressMode::REPEAT;
+    let mut sides = Vec::new();
+    for desc in [SamplerDesc::NEAREST, SamplerDesc::LINEAR_MIPMAP_LINEAR] {
+        let sampler = Sampler::new(device, "flicker sampler", desc.with_address(repeat))?;
+        sides.push((PlaneScene::new(device, texture, size, start)?, sampler));
+    }
+    (0..frames)
+        .map(|f| {
+            let images = sides
+                .iter_mut()
+                .map(|(scene, sampler)| {
+                    scene.camera = PlaneCamera { forward: start.forward + 0.01 * f as f32, ..start };
+                    scene.render(sampler, Shading::Hardware)
+                })
+                .collect::<Result<Vec<_>>>()?;
+            label::labelled_grid(&[(&images[0], "no mipmaps"), (&images[1], "trilinear (mode 4)")], 2)
+        })
+        .collect()
+}
+
 /// How fast the camera moves forward, in world units per second (1 unit = 128 texels of the
 /// plane): slow enough to follow, fast enough that the far plane sparkles without mipmaps.
 /// Time 0 is the lesson's still pictures (`PlaneCamera::CLASSIC`).
@@ -309,6 +358,38 @@ const PICTURES: [&str; 7] = [
     "06_tinted_levels",
     "06_tinted_trilinear",
 ];
+
+/// What each picture of [`PICTURES`] is, written into it (issue: a picture should say what it
+/// shows): the slide's mode number and name, OpenGL's name and Vulkan's fields.
+const CAPTIONS: [[&str; 2]; 7] = [
+    ["no mipmaps: level 0 only", "Vulkan: min_filter NEAREST, max_lod 0"],
+    [
+        "slide mode 1 \"nearest-mipmap-nearest\": GL_NEAREST_MIPMAP_NEAREST",
+        "Vulkan: min_filter NEAREST, mipmap_mode NEAREST",
+    ],
+    [
+        "slide mode 2 (slide: \"nearest-mipmap-linear\"): GL_LINEAR_MIPMAP_NEAREST",
+        "Vulkan: min_filter LINEAR, mipmap_mode NEAREST",
+    ],
+    [
+        "slide mode 3 (slide: \"linear-mipmap-nearest\"): GL_NEAREST_MIPMAP_LINEAR",
+        "Vulkan: min_filter NEAREST, mipmap_mode LINEAR",
+    ],
+    [
+        "slide mode 4 \"linear-mipmap-linear\" (trilinear): GL_LINEAR_MIPMAP_LINEAR",
+        "Vulkan: min_filter LINEAR, mipmap_mode LINEAR",
+    ],
+    [
+        "tinted levels, mode 2: level 0 untinted, 1 red, 2 green, 3 blue, 4 yellow",
+        "sharp bands where the sampler switches levels",
+    ],
+    ["tinted levels, mode 4 (trilinear)", "the bands blend: two levels are mixed"],
+];
+
+/// Picture `index` of [`PICTURES`] with its [`CAPTIONS`] above it.
+fn captioned(index: usize, img: &image::RgbaImage) -> Result<image::RgbaImage> {
+    label::captioned(img, &CAPTIONS[index])
+}
 
 /// The keys of the window (`--help` lists them too).
 const CONTROLS: &[(&str, &str)] = &[
@@ -488,7 +569,7 @@ fn run(args: Args) -> Result<()> {
         m.chain_bytes,
         m.ratio()
     );
-    save_png(&out.join("06_chain_256x64.png"), &chain_strip(&chain))?;
+    save_png(&out.join("06_chain_256x64.png"), &chain_picture(&chain)?)?;
 
     let texture = plane_texture_image(&device, args.mipgen)?;
     let plane = mip_chain::memory(256, 256, 1, 4);
@@ -505,7 +586,10 @@ fn run(args: Args) -> Result<()> {
             continue;
         }
         scene.show_picture(i)?;
-        save_png(&out.join(format!("{name}.png")), &render_headless(&device, &mut scene, size, time)?)?;
+        let img = render_headless(&device, &mut scene, size, time)?;
+        // The labels are drawn into the PNG only (the window's status line says the same).
+        let img = if args.window.no_overlay { img } else { captioned(i, &img)? };
+        save_png(&out.join(format!("{name}.png")), &img)?;
     }
     drop(scene);
     // Flicker: the change between two frames a tiny camera step apart.
@@ -516,7 +600,11 @@ fn run(args: Args) -> Result<()> {
         "a camera step of 0.01 changes the far half by {none_change:.2} levels per pixel without mipmaps, \
          {tri_change:.2} with trilinear"
     );
-    save_png(&out.join("06_flicker.png"), &lesson::grid(&[&none, &tri], 2))?;
+    save_png(&out.join("06_flicker.png"), &flicker_picture(&none, &tri, args.window.no_overlay)?)?;
+    // Flicker is motion: the camera moving forward by about one texel a frame, both filters
+    // side by side, as an animated GIF.
+    let frames = flicker_animation(&device, &texture, (256, 192), start, 24)?;
+    lesson::save_gif(&out.join("06_flicker.gif"), &frames, 1000 / 12)?;
     lesson::finish(&device)
 }
 
@@ -548,8 +636,11 @@ mod tests {
         render_plane_from(device, texture, sampler, size, PlaneCamera::CLASSIC)
     }
 
-    /// Test size: small enough for a few seconds on lavapipe, large enough to show the horizon.
+    /// Test size of the measurements: small enough for a few seconds on lavapipe, large enough
+    /// to show the horizon.
     const SIZE: (u32, u32) = (256, 192);
+    /// The lesson's own picture size (its `--width`, `--height` defaults): the README pictures.
+    const PICTURE_SIZE: (u32, u32) = (512, 384);
 
     /// Threshold for the plane images: lavapipe is byte-identical run to run; the no-mipmap image
     /// is high-frequency noise where other CPUs' rounding could flip single texels, and FLIP
@@ -557,15 +648,22 @@ mod tests {
     /// mip mode changes the whole far half (checked below: far above the threshold).
     const PLANE: Thresholds = Thresholds { mean: 0.02, percentile: Some((0.99, 0.5)) };
 
+    /// The README's pictures: every plane picture at the lesson's size, with its caption (the
+    /// text is drawn on the CPU from the font atlas, the same on every machine).
     #[test]
     fn screenshots_of_the_four_modes() {
         let device = lavapipe();
         let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
         let mut images = Vec::new();
-        for (name, desc) in MODES {
-            let img = render_plane(&device, &texture, desc, SIZE).unwrap();
-            check_screenshot(&format!("06_{name}"), &img, PLANE);
+        for (i, (name, desc)) in MODES.into_iter().enumerate() {
+            let img = render_plane(&device, &texture, desc, PICTURE_SIZE).unwrap();
+            check_screenshot(&format!("06_{name}"), &captioned(i, &img).unwrap(), PLANE);
             images.push(img);
+        }
+        let tinted = tinted_plane_texture(&device).unwrap();
+        for (i, desc) in [(5, SamplerDesc::LINEAR_MIPMAP_NEAREST), (6, SamplerDesc::LINEAR_MIPMAP_LINEAR)] {
+            let img = render_plane(&device, &tinted, desc, PICTURE_SIZE).unwrap();
+            check_screenshot(PICTURES[i], &captioned(i, &img).unwrap(), PLANE);
         }
         // The modes really differ: no mipmaps against trilinear is far above the threshold.
         let m = flip_mean(&images[0], &images[4]);
@@ -597,12 +695,48 @@ mod tests {
         let device = lavapipe();
         let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
         let (none, none_change) =
-            flicker(&device, &texture, SamplerDesc::NEAREST, SIZE, PlaneCamera::CLASSIC, 0.01).unwrap();
+            flicker(&device, &texture, SamplerDesc::NEAREST, PICTURE_SIZE, PlaneCamera::CLASSIC, 0.01).unwrap();
         let (tri, tri_change) =
-            flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE, PlaneCamera::CLASSIC, 0.01).unwrap();
+            flicker(&device, &texture, SamplerDesc::LINEAR_MIPMAP_LINEAR, PICTURE_SIZE, PlaneCamera::CLASSIC, 0.01)
+                .unwrap();
         println!("far-half change per pixel: no mipmaps {none_change:.2} levels, trilinear {tri_change:.2}");
         assert!(none_change > 3.0 * tri_change, "no mipmaps {none_change} vs trilinear {tri_change}");
-        check_screenshot("06_flicker", &parvo::lesson::grid(&[&none, &tri], 2), PLANE);
+        check_screenshot("06_flicker", &flicker_picture(&none, &tri, false).unwrap(), PLANE);
+        assert_clean(&device);
+    }
+
+    /// The animation shows what the still picture measures: from frame to frame the far half
+    /// of the no-mipmap side changes several times more than the trilinear side; and it is
+    /// written as a GIF that decodes back to its frames.
+    #[test]
+    fn flicker_animation_sparkles_only_without_mipmaps() {
+        let device = lavapipe();
+        let texture = plane_texture_image(&device, MipGen::Blit).unwrap();
+        let frames = flicker_animation(&device, &texture, (128, 96), PlaneCamera::CLASSIC, 4).unwrap();
+        let (w, h) = frames[0].dimensions();
+        // Mean change of the far half (upper half of the plane panels) of one side.
+        let change = |a: &image::RgbaImage, b: &image::RgbaImage, left: bool| {
+            let xs = if left { 4..w / 2 - 2 } else { w / 2 + 2..w - 4 };
+            let mut sum = 0.0f64;
+            let mut n = 0u32;
+            for y in h / 3..h * 2 / 3 {
+                for x in xs.clone() {
+                    let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
+                    sum += (0..3).map(|c| f64::from(p[c].abs_diff(q[c]))).sum::<f64>();
+                    n += 1;
+                }
+            }
+            sum / f64::from(n.max(1))
+        };
+        let (left, right) = (change(&frames[1], &frames[2], true), change(&frames[1], &frames[2], false));
+        assert!(left > 3.0 * right, "frame to frame: no mipmaps {left:.2}, trilinear {right:.2}");
+        let path = std::env::temp_dir().join(format!("parvo-flicker-{}.gif", std::process::id()));
+        lesson::save_gif(&path, &frames, 80).unwrap();
+        let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+        let decoded = image::codecs::gif::GifDecoder::new(file).unwrap();
+        let count = image::AnimationDecoder::into_frames(decoded).count();
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(count, frames.len());
         assert_clean(&device);
     }
 
@@ -628,9 +762,6 @@ mod tests {
         let device = lavapipe();
         let tinted = tinted_plane_texture(&device).unwrap();
         let img = render_plane(&device, &tinted, SamplerDesc::LINEAR_MIPMAP_NEAREST, SIZE).unwrap();
-        check_screenshot("06_tinted_levels", &img, PLANE);
-        let tri = render_plane(&device, &tinted, SamplerDesc::LINEAR_MIPMAP_LINEAR, SIZE).unwrap();
-        check_screenshot("06_tinted_trilinear", &tri, PLANE);
         // Which tint dominates a row (centre column average): the first row (from the bottom)
         // where red, green and blue each dominates must come in level order.
         let dominant = |y: u32| {
@@ -660,9 +791,10 @@ mod tests {
     fn screenshot_of_the_256x64_chain() {
         let device = lavapipe();
         let chain = slide_chain(&device).unwrap();
-        let strip = chain_strip(&chain);
-        // Box-filtered bars and ramps; same reasoning as lesson 01's threshold.
-        check_screenshot("06_chain_256x64", &strip, Thresholds { mean: 0.01, percentile: Some((0.999, 0.2)) });
+        let picture = chain_picture(&chain).unwrap();
+        // Box-filtered bars and ramps, enlarged by nearest; same reasoning as lesson 01's
+        // threshold.
+        check_screenshot("06_chain_256x64", &picture, Thresholds { mean: 0.01, percentile: Some((0.999, 0.2)) });
         assert_clean(&device);
     }
 

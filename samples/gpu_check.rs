@@ -61,7 +61,6 @@ const TEST_OPTIONS: &[(&str, &[&str])] = &[
     ("01_texture_quad", &["--size", "256"]),
     ("02_projected_uvs", &["--size", "160"]),
     ("04_texture_dimensions", &["--volume", "64", "--size", "128", "--steps", "128"]),
-    ("06_mipmaps", &["--width", "256", "--height", "192"]),
     ("07_trilinear_anisotropic", &["--width", "256", "--height", "192", "--timing-frames", "1"]),
     ("08_bicubic", &["--zoom", "8"]),
     ("09_texture_material", &["--size", "128"]),

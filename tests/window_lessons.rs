@@ -80,9 +80,13 @@ fn scratch(test: &str) -> PathBuf {
 
 /// Runs the lesson headless with `args` into `out` (validation required) and returns nothing;
 /// the PNGs are read by name afterwards.
+/// Runs lesson `name` headless with `args`, writing its PNGs to `out`. `--no-overlay`: the
+/// pictures without the labels drawn into them, as the window (also `--no-overlay`) shows
+/// them.
 fn headless(name: &str, args: &[&str], out: &Path) {
     let status = Command::new(lesson(name))
         .args(args)
+        .arg("--no-overlay")
         .arg("--out")
         .arg(out)
         .env("PARVO_VALIDATION", "1")

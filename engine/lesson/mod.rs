@@ -147,6 +147,30 @@ pub fn save_png(path: &Path, img: &image::RgbaImage) -> Result<()> {
     publish(&tmp, path)
 }
 
+/// Writes `frames` as an animated GIF that loops forever, `delay_ms` between frames, the same
+/// way as [`save_png`] (folder created, temporary file, rename). Each frame gets its own
+/// 256-colour palette (the image crate's NeuQuant quantiser), enough for a lesson's motion.
+pub fn save_gif(path: &Path, frames: &[image::RgbaImage], delay_ms: u32) -> Result<()> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    create_parent(path)?;
+    let tmp = partial_path(path);
+    let fail = |message: String| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Image { path: path.into(), message }
+    };
+    let file = std::fs::File::create(&tmp).map_err(|e| fail(format!("cannot create: {e}")))?;
+    let mut encoder = GifEncoder::new_with_speed(std::io::BufWriter::new(file), 10);
+    encoder.set_repeat(Repeat::Infinite).map_err(|e| fail(format!("cannot write GIF: {e}")))?;
+    let delay = image::Delay::from_numer_denom_ms(delay_ms, 1);
+    for f in frames {
+        encoder
+            .encode_frame(image::Frame::from_parts(f.clone(), 0, 0, delay))
+            .map_err(|e| fail(format!("cannot write GIF: {e}")))?;
+    }
+    drop(encoder);
+    publish(&tmp, path)
+}
+
 /// Writes a text file (CSV, Markdown, JSON) the same way as [`save_png`]: folder created,
 /// temporary file, then a rename, so no reader ever sees half a table.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {

@@ -24,8 +24,10 @@ pub struct WindowArgs {
     /// frame number (1/60 s per frame), so frame N shows `--time` + N/60.
     #[arg(long, value_name = "N", requires = "window", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     pub frames: Option<u64>,
-    /// No status text over the picture.
-    #[arg(long, requires = "window")]
+    /// No text over the picture: in a window, no status lines; headless, the pictures without
+    /// the labels drawn into them (the window's panels carry none, so a window capture is
+    /// compared with these).
+    #[arg(long)]
     pub no_overlay: bool,
     /// How frames reach the screen. Default: fifo (one per display refresh, no tearing);
     /// with --frames the first of immediate and mailbox the window supports, so the frame

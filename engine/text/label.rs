@@ -58,6 +58,21 @@ pub fn captioned(img: &image::RgbaImage, lines: &[&str]) -> Result<image::RgbaIm
     Ok(out)
 }
 
+/// `img` with a caption band of `lines` below it (as a figure's caption), each line centred.
+pub fn captioned_below(img: &image::RgbaImage, lines: &[&str]) -> Result<image::RgbaImage> {
+    let atlas = FontAtlas::new(LABEL_PIXELS)?;
+    let band = atlas.line_height * lines.len() as u32 + 6;
+    let mut out =
+        image::RgbaImage::from_pixel(img.width(), img.height() + band, image::Rgba([BAND[0], BAND[1], BAND[2], 255]));
+    image::imageops::replace(&mut out, img, 0, 0);
+    for (i, line) in lines.iter().enumerate() {
+        let w = atlas.text_width(line).ceil() as i32;
+        let x = ((img.width() as i32 - w) / 2).max(2);
+        draw_text(&mut out, &atlas, x, (img.height() + 3 + i as u32 * atlas.line_height) as i32, line, TEXT);
+    }
+    Ok(out)
+}
+
 /// A grid of panels (as [`crate::lesson::grid`]), each with its caption above it: the way a
 /// lesson lays out the cases it compares, labelled.
 pub fn labelled_grid(panels: &[(&image::RgbaImage, &str)], columns: usize) -> Result<image::RgbaImage> {
