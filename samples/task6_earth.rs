@@ -7,7 +7,9 @@
 //! each its own image in `out/`:
 //!
 //! * `task6_earth_a_lighting.png`: step 1. One directional light (the sun), diffuse only, on
-//!   a deliberately coarse sphere (`--lighting-segments`, 12 by default). Left: lighting per
+//!   a deliberately coarse sphere (`--lighting-segments`, 12 by default), turned so the
+//!   terminator crosses the disc (`EarthView::stage_a`: the untextured sphere only needs the
+//!   angle to the sun). Left: lighting per
 //!   vertex (Task #3's vertex shader; the colour is interpolated). Right: the same
 //!   lighting per pixel with the interpolated vertex normal. The left one shows the mesh
 //!   (a star-shaped, blotchy terminator); the right one is smooth. Per-pixel lighting is
@@ -22,8 +24,18 @@
 //! * `task6_earth_c_earth.png`: step 3b. The Blue Marble colour texture on top, with a
 //!   specular highlight on the oceans only (the water mask).
 //!
+//! * `task6_earth_tangent_frames.png`: tangent space made visible: T (red), B (green) and N
+//!   (blue) drawn as short lines over the sphere (a line-list pipeline,
+//!   `parvo::scenes::tangent_view`), the default frame (T east along u everywhere) beside the
+//!   slide's `cross(n, (1,1,1))` frame, which turns from place to place and collapses inside
+//!   the yellow ring, at n = (1,1,1)/√3 (the view is centred there).
+//! * `task6_earth_slide_frame.png`: the slide's defect on the relief: stage b in the default
+//!   frame beside the slide's frame, same view and sun; with the slide's frame the mountains
+//!   are lit from a side that turns around the ring.
+//!
 //! It also writes the normal map it generated from the height map,
-//! `task6_earth_normal_map.png`, and prints its mean blue. Its slopes come from a
+//! `task6_earth_normal_map.png` (and `task6_earth_normal_map_preview.png`, smaller, with the
+//! mean of each channel under it: why normal maps are blue), and prints its mean blue. Its slopes come from a
 //! fourth-order stencil whose east-west baseline matches the north-south one at every
 //! latitude (`--stencil`, `parvo::shading::stencil`): the same relief east-west and
 //! north-south. All three textures get a full mip chain built on the CPU
@@ -85,7 +97,9 @@ use parvo::lesson::{self, CommonArgs, WindowArgs};
 use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::earth::{load_textures, render_stage_a, EarthPass, EarthTextures, EarthView, Output, STAGE_A_LOOK};
 use parvo::scenes::sphere_pass::SpherePass;
+use parvo::scenes::tangent_view;
 use parvo::shading::tangent_frames::TangentFrame;
+use parvo::text::label;
 use parvo::vulkan::commands::set_viewport;
 use parvo::vulkan::offscreen::Load;
 use parvo::{vk, Device, Result};
@@ -296,8 +310,8 @@ impl Scene for EarthScene {
                 offset: vk::Offset2D { x: (w / 2) as i32, y: 0 },
                 extent: vk::Extent2D { width: w - w / 2, height: h },
             };
-            self.per_vertex.update(frame.cmd, &self.panel(w / 2, h));
-            self.per_pixel.update(frame.cmd, &self.panel(w - w / 2, h));
+            self.per_vertex.update(frame.cmd, &self.panel(w / 2, h).stage_a());
+            self.per_pixel.update(frame.cmd, &self.panel(w - w / 2, h).stage_a());
             let device = &self.device;
             let (pv, pp) = (&self.per_vertex, &self.per_pixel);
             return frame.target.record_pass(frame.cmd, clear, |cmd| {
@@ -347,19 +361,94 @@ fn run(args: Args) -> Result<()> {
         textures.water_top_level
     );
     lesson::save_png(&args.common.out.join("task6_earth_normal_map.png"), &textures.normal_map_rgba)?;
+    // A smaller copy for reading (the README's), with the mean of each channel under it: the
+    // slide's "why normal maps are blue" in numbers.
+    lesson::save_png(
+        &args.common.out.join("task6_earth_normal_map_preview.png"),
+        &normal_map_preview(&textures.normal_map_rgba)?,
+    )?;
     println!("tangent frame: {}", opts.frame.name());
     // Stage a: two pictures of the given size side by side. The window draws them as two
     // viewports of one pass instead; the two agree but for float rounding of the shifted
     // viewport (measured at 256×256: 7 of 131,072 pixels one level apart).
-    lesson::save_png(&args.common.out.join("task6_earth_a_lighting.png"), &render_stage_a(&device, opts)?)?;
+    let a = render_stage_a(&device, opts)?;
+    let a = if args.window.no_overlay { a } else { stage_a_labelled(&a)? };
+    lesson::save_png(&args.common.out.join("task6_earth_a_lighting.png"), &a)?;
     // Stages b and c: exactly what the window draws.
     for index in [2, 0] {
         scene.show_picture(index)?;
         let image = render_headless(&device, &mut scene, (opts.width, opts.height), args.window.time)?;
         lesson::save_png(&args.common.out.join(format!("{}.png", PICTURES[index])), &image)?;
     }
+    // Tangent space made visible, and the slide's frame defect, both centred on the slide's
+    // singular point (1, 1, 1)/√3.
+    let view = tangent_view::singular_view(opts, opts.width.min(opts.height).min(400));
+    save_labelled(&args, "task6_earth_tangent_frames.png", &frames_pictures(&device, &view)?)?;
+    save_labelled(&args, "task6_earth_slide_frame.png", &relief_pictures(&device, &view, &scene.textures)?)?;
     drop(scene);
     lesson::finish(&device)
+}
+
+/// The normal map at 1024×512 (an area average of the 8-bit map, for the eye only) with the
+/// mean of R, G and B written under it.
+fn normal_map_preview(map: &image::RgbaImage) -> Result<image::RgbaImage> {
+    let mut mean = [0.0f64; 3];
+    for p in map.pixels() {
+        for (c, m) in mean.iter_mut().enumerate() {
+            *m += f64::from(p[c]) / 255.0;
+        }
+    }
+    let n = f64::from(map.width() * map.height());
+    let [r, g, b] = mean.map(|m| m / n);
+    let small = image::imageops::resize(map, 1024, 512, image::imageops::FilterType::Triangle);
+    let caption = format!(
+        "mean R {r:.3}, G {g:.3}, B {b:.3}: a flat texel is (0.5, 0.5, 1.0), and most of the Earth is flat, so the map is blue"
+    );
+    label::captioned_below(&small, &[&caption])
+}
+
+/// Stage a's two halves, labelled.
+fn stage_a_labelled(a: &image::RgbaImage) -> Result<image::RgbaImage> {
+    let (w, h) = (a.width() / 2, a.height());
+    let left = image::imageops::crop_imm(a, 0, 0, w, h).to_image();
+    let right = image::imageops::crop_imm(a, w, 0, w, h).to_image();
+    label::labelled_grid(
+        &[(&left, "lit per vertex: the colour is interpolated"), (&right, "lit per pixel: the normal is interpolated")],
+        2,
+    )
+}
+
+/// Two panels with their captions, or side by side without them (`--no-overlay`).
+fn save_labelled(args: &Args, file: &str, panels: &[(image::RgbaImage, &str); 2]) -> Result<()> {
+    let picture = if args.window.no_overlay {
+        lesson::grid(&[&panels[0].0, &panels[1].0], 2)
+    } else {
+        label::labelled_grid(&[(&panels[0].0, panels[0].1), (&panels[1].0, panels[1].1)], 2)?
+    };
+    lesson::save_png(&args.common.out.join(file), &picture)
+}
+
+/// T (red), B (green), N (blue) over the lit sphere: the default frame against the slide's.
+fn frames_pictures(device: &Arc<Device>, view: &EarthView) -> Result<[(image::RgbaImage, &'static str); 2]> {
+    Ok([
+        (tangent_view::frames_picture(device, view, TangentFrame::Analytic)?, "default frame: T east (u), B north (v)"),
+        (tangent_view::frames_picture(device, view, TangentFrame::Slide)?, "slide: t = cross(n, (1,1,1)), ring: t = 0"),
+    ])
+}
+
+/// Stage b (the relief alone) in the default frame against the slide's.
+fn relief_pictures(
+    device: &Arc<Device>,
+    view: &EarthView,
+    textures: &EarthTextures,
+) -> Result<[(image::RgbaImage, &'static str); 2]> {
+    Ok([
+        (tangent_view::relief_picture(device, view, textures, TangentFrame::Analytic)?, "relief, default frame"),
+        (
+            tangent_view::relief_picture(device, view, textures, TangentFrame::Slide)?,
+            "relief, slide's frame: lit from turning sides",
+        ),
+    ])
 }
 
 fn main() -> ExitCode {
@@ -400,11 +489,43 @@ mod tests {
         opts
     }
 
+    /// Tangent space made visible and the slide's defect shown, at 256×256 per panel: the
+    /// frames over the sphere and the relief in both frames (threshold as for the stages).
+    /// The pictures are not blind: the slide's frames differ from the default ones far above
+    /// the threshold, and the ring lies where (1, 1, 1)/√3 projects.
+    #[test]
+    fn tangent_frames_and_the_slides_defect() {
+        let device = lavapipe();
+        let view = tangent_view::singular_view(&small(256, 256), 256);
+        let frames = frames_pictures(&device, &view).unwrap();
+        let grid = |p: &[(image::RgbaImage, &str); 2]| {
+            label::labelled_grid(&[(&p[0].0, p[0].1), (&p[1].0, p[1].1)], 2).unwrap()
+        };
+        check_screenshot("task6_earth_tangent_frames", &grid(&frames), T);
+        let m = parvo::measure::metrics::flip_mean(&frames[0].0, &frames[1].0);
+        assert!(m > 2.0 * T.mean, "the slide's frames against the default differ only by {m}");
+        let (x, y) = tangent_view::singular_pixel(&view).expect("the view is centred on it");
+        assert!((x - 128.0).abs() < 1.0 && (y - 128.0).abs() < 1.0, "(1,1,1)/√3 at ({x}, {y})");
+        let ring = frames[0].0.enumerate_pixels().filter(|(_, _, p)| p[0] > 200 && p[1] > 150 && p[2] < 60);
+        let (n, sx, sy) =
+            ring.fold((0u32, 0.0f32, 0.0f32), |(n, sx, sy), (px, py, _)| (n + 1, sx + px as f32, sy + py as f32));
+        assert!(n > 20, "the yellow ring is drawn: {n} pixels");
+        assert!((sx / n as f32 - x).abs() < 3.0 && (sy / n as f32 - y).abs() < 3.0, "the ring is centred on the point");
+        let textures = load_textures(&device, &view).unwrap();
+        let relief = relief_pictures(&device, &view, &textures).unwrap();
+        check_screenshot("task6_earth_slide_frame", &grid(&relief), T);
+        // The normal map itself, as the README shows it (computed on the CPU: deterministic).
+        check_screenshot("task6_earth_normal_map_preview", &normal_map_preview(&textures.normal_map_rgba).unwrap(), T);
+        drop(textures);
+        assert_clean(&device);
+    }
+
     #[test]
     fn screenshots_of_the_three_stages() {
         let device = lavapipe();
         let opts = small(256, 256);
-        check_screenshot("task6_earth_a_lighting", &render_stage_a(&device, &opts).unwrap(), T);
+        let a = stage_a_labelled(&render_stage_a(&device, &opts).unwrap()).unwrap();
+        check_screenshot("task6_earth_a_lighting", &a, T);
         // Stages b and c as the lesson writes them and the window shows them: the scene.
         let mut scene = EarthScene::new(&device, &opts).unwrap();
         scene.show_picture(2).unwrap();

@@ -155,6 +155,15 @@ impl EarthView {
         SphereView { camera: self.camera(), model: self.model(), width: self.width, height: self.height }
     }
 
+    /// Stage a's view: its sphere has no texture, so only the angle between the sun and the
+    /// view matters. The view is turned to look at a point 95° from the sub-solar point, so
+    /// the terminator (90° from it) crosses the disc a little left of its centre: the lit and
+    /// the dark side both show, and the border between them is where per-vertex lighting
+    /// goes wrong.
+    pub fn stage_a(&self) -> EarthView {
+        EarthView { view_lat: self.sun_lat.clamp(-60.0, 60.0), view_lon: self.sun_lon + 95.0, ..self.clone() }
+    }
+
     /// World-space direction towards the sun: the sub-solar point, turned with the Earth.
     pub fn light(&self) -> DVec3 {
         self.model() * sphere::lat_lon_to_dir(self.sun_lat.to_radians(), self.sun_lon.to_radians())
@@ -695,8 +704,10 @@ pub fn render_diffuse(
 /// pure black, in sRGB.
 pub const STAGE_A_LOOK: (f32, f32, vk::Format) = (0.8, 0.02, vk::Format::R8G8B8A8_SRGB);
 
-/// Stage a: per-vertex (left) and per-pixel (right) diffuse lighting of the coarse sphere.
+/// Stage a: per-vertex (left) and per-pixel (right) diffuse lighting of the coarse sphere,
+/// seen from [`EarthView::stage_a`] (the terminator across the disc).
 pub fn render_stage_a(device: &Arc<Device>, opts: &EarthView) -> Result<image::RgbaImage> {
+    let opts = &opts.stage_a();
     let (left, _) = render_diffuse(device, opts, opts.lighting_segments, true, STAGE_A_LOOK, 1)?;
     let (right, _) = render_diffuse(device, opts, opts.lighting_segments, false, STAGE_A_LOOK, 1)?;
     let (left, right) = (left.read_rgba8()?, right.read_rgba8()?);

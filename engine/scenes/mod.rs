@@ -10,5 +10,6 @@ pub mod magnifier;
 pub mod plane;
 pub mod projection;
 pub mod sphere_pass;
+pub mod tangent_view;
 pub mod textured_quad;
 pub mod uv_precision;

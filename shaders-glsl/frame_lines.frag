@@ -1,0 +1,9 @@
+#version 450
+// The line's colour, as given (linear light; the sRGB target encodes it).
+
+layout(location = 0) in vec3 in_colour;
+layout(location = 0) out vec4 out_colour;
+
+void main() {
+    out_colour = vec4(in_colour, 1.0);
+}
