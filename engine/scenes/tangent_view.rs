@@ -90,7 +90,7 @@ pub fn frame_lines(frame: TangentFrame, eye: DVec3, step_deg: f64) -> Vec<LineVe
             let lon = (-180.0 + f64::from(j) * step_deg).to_radians();
             let n = sphere::lat_lon_to_dir(lat, lon);
             let (t, b) = frame_at(frame, n);
-            if !facing(n) || !(t.is_finite() && b.is_finite()) {
+            if !(facing(n) && t.is_finite() && b.is_finite()) {
                 continue;
             }
             let p = n * LIFT;
