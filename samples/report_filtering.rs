@@ -210,14 +210,23 @@ fn filtering(device: &Arc<Device>, args: &Args, dir: &Path) -> Result<Vec<Row>> 
     );
     write_text(&dir.join("filtering.csv"), &csv)?;
     write_text(&dir.join("filtering.md"), &md)?;
-    let series: Vec<Series> = FAMILIES
+    // One series per family, except the three mip modes, which get one each so that their
+    // points can be told apart (they lie close together).
+    let mut series: Vec<Series> = rows
         .iter()
-        .map(|&f| Series {
-            label: f.into(),
-            points: rows.iter().filter(|r| r.family == f).map(|r| (r.gpu_ms, f64::from(r.flip))).collect(),
-            line: f.starts_with("shader"),
-        })
+        .filter(|r| r.family == FAMILIES[1])
+        .map(|r| Series { label: r.name.clone(), points: vec![(r.gpu_ms, f64::from(r.flip))], line: false })
         .collect();
+    series.extend(
+        FAMILIES
+            .iter()
+            .map(|&f| Series {
+                label: f.into(),
+                points: rows.iter().filter(|r| r.family == f).map(|r| (r.gpu_ms, f64::from(r.flip))).collect(),
+                line: f.starts_with("shader"),
+            })
+            .filter(|s| !s.points.is_empty() && s.label != FAMILIES[1]),
+    );
     let spec = PlotSpec {
         title: "Tilted plane: error against GPU time (lavapipe)",
         x_label: "GPU ms per frame (median)",

@@ -70,7 +70,12 @@ fn bicubic(device: &std::sync::Arc<Device>, dir: &Path, frames: u32, md: &mut St
         let (maxk, meank) = error_lsb(&data, |i| truth[i]);
         let _ = writeln!(csv, "{},{ms:.4},{max16:.4},{mean16:.5},{maxk:.4},{meank:.5}", method.name());
         let _ = writeln!(md, "| {} | {ms:.3} | {max16:.3} / {mean16:.4} | {maxk:.3} / {meank:.4} |", method.name());
-        points.push(Series { label: method.name().into(), points: vec![(ms, maxk.max(1e-3))], line: false });
+        // A log axis cannot show 0: an error below 0.001 LSB is drawn at 0.001 and the legend
+        // says so.
+        let clamped = maxk < 1e-3;
+        let label =
+            if clamped { format!("{} (below 0.001, drawn at 0.001)", method.name()) } else { method.name().into() };
+        points.push(Series { label, points: vec![(ms, maxk.max(1e-3))], line: false });
     }
     let _ = writeln!(md, "\nThe error columns measure distance from the *B-spline*: Catmull–Rom and bilinear are other filters, so their \"error\" is how different they look, not a defect. The 4-fetch B-spline's distance from 16 taps is the cost of the hardware's sub-texel rounding.\n");
     write_text(&dir.join("bicubic.csv"), &csv)?;
