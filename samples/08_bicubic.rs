@@ -27,46 +27,185 @@
 //!
 //! ## Output
 //! - `out/08_bicubic.png`: a 16×16 texture magnified 16×: nearest, bilinear, B-spline with 16
-//!   taps, B-spline with 4 bilinear fetches, Catmull–Rom with 16 taps.
+//!   taps, B-spline with 4 bilinear fetches, Catmull–Rom with 16 taps, each panel under a
+//!   caption naming its filter. The 8-bit picture clips Catmull–Rom's overshoot; the
+//!   measurements read the same filters from a float target.
+//!
+//! ## In a window
+//! `--window` shows the five panels live, all looking at the same part of the texture: drag
+//! moves it, the wheel zooms in down to single texels (where the kernels differ most);
+//! `1`…`5` show one filter alone, as large as the window, `0` all five again, `r` the whole
+//! texture.
 //!
 //! ## Try this
 //! - `--zoom 64` and look at the bilinear panel's diamond-shaped kinks.
 //! - Compare the Catmull–Rom panel's dark ring around the white disk with the B-spline's.
+//! - `--window`, zoom onto the yellow diagonal line and press `2` and `4`: bilinear's kinks
+//!   at every texel against the B-spline's smooth but wider line.
 
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
-use parvo::lesson::{self, grid, save_png, CommonArgs};
+use parvo::geometry::pan_zoom::PanZoom;
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::measure::bicubic::{bspline_reference, error_lsb};
+use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::magnifier::{test_card, Magnifier, Method};
-use parvo::{Device, Result};
+use parvo::scenes::magnify_pass::{MagnifyPass, UvMap};
+use parvo::scenes::panel_grid::{plain_background, PanelGrid};
+use parvo::text::label::GridLayout;
+use parvo::{vk, Device, Result};
 
 /// Lesson 08: nearest, bilinear and three bicubic filters on a strongly magnified texture.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 08: bicubic magnification (16 texels, or 4 bilinear fetches)")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Magnification factor (output pixels per texel).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=256))]
     zoom: u32,
 }
 
-/// Converts float RGBA to an 8-bit image (rounded, clamped: Catmull–Rom's overshoot clips).
-fn to_rgba8(data: &[f32], (width, height): (u32, u32)) -> image::RgbaImage {
-    let bytes = data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-    image::RgbaImage::from_raw(width, height, bytes).unwrap_or_default()
+/// The picture is 8-bit UNORM, as the texture: what is stored is what the filters blend.
+const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("1…5", "one filter alone: nearest, bilinear, B-spline 16, B-spline 4, Catmull–Rom"),
+    ("0", "all five side by side"),
+    ("r", "back to the whole texture"),
+    ("drag", "move the texture (in every panel)"),
+    ("wheel", "zoom in, down to single texels"),
+];
+
+/// The five filters side by side, each in a labelled panel, all through one pan/zoom view of
+/// the texture: the picture, and the window.
+struct BicubicScene {
+    pass: MagnifyPass,
+    grid: PanelGrid,
+    /// One filter alone, or `None`: all five.
+    alone: Option<Method>,
+    view: PanZoom,
+    size: (u32, u32),
 }
 
-/// The lesson's picture: the five methods side by side.
+impl BicubicScene {
+    fn new(device: &Arc<Device>) -> Result<Self> {
+        let card = test_card();
+        let view = PanZoom::new(f64::from(card.width()), [0.0, 0.0, 1.0, 1.0]);
+        Ok(BicubicScene {
+            pass: MagnifyPass::new(device, &card, FORMAT)?,
+            grid: PanelGrid::new(device, FORMAT, plain_background)?,
+            alone: None,
+            view,
+            size: (1, 1),
+        })
+    }
+
+    /// The filters on show, in the picture's order.
+    fn methods(&self) -> Vec<Method> {
+        self.alone.map_or(Method::ALL.to_vec(), |m| vec![m])
+    }
+
+    /// Lays the panels out for the target's size; the view maps the first panel.
+    fn arrange(&mut self) -> Result<()> {
+        let methods = self.methods();
+        let labels: Vec<&str> = methods.iter().map(|m| m.label()).collect();
+        let layout = self.grid.arrange(&labels, labels.len(), self.size)?;
+        let [x, y, w, h] = layout.panel_rect(0).map(f64::from);
+        self.view.set_view([x, y, w, h], f64::from(self.pass.texture_size().0));
+        Ok(())
+    }
+
+    /// The view as the shader's map: uv' = centre + (uv − ½) / zoom = uv / zoom + offset.
+    fn uv_map(&self) -> UvMap {
+        let z = self.view.zoom;
+        let c = self.view.centre;
+        UvMap { scale: [(1.0 / z) as f32; 2], offset: [(c.x - 0.5 / z) as f32, (c.y - 0.5 / z) as f32] }
+    }
+}
+
+impl Scene for BicubicScene {
+    fn name(&self) -> &str {
+        "08_bicubic"
+    }
+
+    fn status(&self) -> String {
+        let what = match self.alone {
+            None => "all five filters".to_string(),
+            Some(m) => format!("{} alone", m.label()),
+        };
+        format!("{what}, zoom {:.1}×", self.view.zoom)
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Char(c @ '1'..='5') => self.alone = Some(Method::ALL[c as usize - '1' as usize]),
+            Key::Char('0') => self.alone = None,
+            Key::Char('r') => {
+                self.view.reset();
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        }
+        self.arrange()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        // Every panel shows the same texture region: input over any of them acts as if over
+        // the same place of the first, which the view maps.
+        self.view.pointer(self.grid.to_first_panel(input))
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &["08_bicubic"]
+    }
+
+    fn show_picture(&mut self, _index: usize) -> Result<()> {
+        self.alone = None;
+        self.view.reset();
+        self.arrange()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        (self.alone.is_none() && self.view.is_identity()).then_some(0)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: FORMAT, depth: false }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        self.arrange()
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let (map, methods, pass) = (self.uv_map(), self.methods(), &self.pass);
+        self.grid.record(frame.cmd, frame.target, |cmd, i| {
+            pass.record(cmd, methods[i], map, 1);
+            Ok(())
+        })
+    }
+}
+
+/// The size of the lesson's picture: five labelled panels of the texture magnified `zoom`×.
+fn picture_size(zoom: u32) -> Result<(u32, u32)> {
+    let (w, h) = test_card().dimensions();
+    Ok(GridLayout::new(Method::ALL.len(), Method::ALL.len(), (w * zoom, h * zoom))?.size())
+}
+
+/// The lesson's picture: the five methods side by side, labelled, drawn by the window's scene.
 fn picture(device: &Arc<Device>, zoom: u32) -> Result<image::RgbaImage> {
-    let card = test_card();
-    let size = (card.width() * zoom, card.height() * zoom);
-    let magnifier = Magnifier::new(device, &card, size)?;
-    let panels: Vec<image::RgbaImage> =
-        Method::ALL.iter().map(|&m| Ok(to_rgba8(&magnifier.render(m, 1)?.0, size))).collect::<Result<_>>()?;
-    Ok(grid(&panels.iter().collect::<Vec<_>>(), panels.len()))
+    render_headless(device, &mut BicubicScene::new(device)?, picture_size(zoom)?, 0.0)
 }
 
 fn run(args: Args) -> Result<()> {
@@ -87,8 +226,13 @@ fn run(args: Args) -> Result<()> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let (window, common) = (args.window.clone(), args.common.clone());
+    let size = match picture_size(args.zoom) {
+        Ok(size) => size,
+        Err(e) => return lesson::main(|| Err(e)),
+    };
+    lesson::run(window, common, size, BicubicScene::new, || run(args))
 }
 
 #[cfg(test)]
@@ -183,16 +327,34 @@ mod tests {
         assert_clean(&device);
     }
 
-    /// Smooth magnified panels; 0.01 mean FLIP absorbs other CPUs' rounding. Swapping two
-    /// filters (e.g. nearest for bilinear) scores far above it.
+    /// Smooth magnified panels under their captions; 0.01 mean FLIP absorbs other CPUs'
+    /// rounding. Swapping two filters (e.g. nearest for bilinear) scores far above it.
+    ///
+    /// The picture's panels are the measured filters: each equals the float render of the
+    /// same filter (what the tests above measure) converted to 8 bits, within half a level
+    /// (round to nearest) plus 0.1 for a conversion that is not correctly rounded (Direct3D
+    /// allows 0.6 ULP). Measured on lavapipe: every byte equal to the rounded float.
     #[test]
     fn screenshot() {
         let device = lavapipe();
-        check_screenshot(
-            "08_bicubic",
-            &picture(&device, 8).unwrap(),
-            Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) },
-        );
+        let img = picture(&device, 8).unwrap();
+        check_screenshot("08_bicubic", &img, Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) });
+        let card = test_card();
+        let size = (card.width() * 8, card.height() * 8);
+        let magnifier = Magnifier::new(&device, &card, size).unwrap();
+        let layout = GridLayout::new(Method::ALL.len(), Method::ALL.len(), size).unwrap();
+        for (i, &method) in Method::ALL.iter().enumerate() {
+            let float = magnifier.render(method, 1).unwrap().0;
+            let [x, y, w, h] = layout.panel_rect(i);
+            let panel = image::imageops::crop_imm(&img, x, y, w, h).to_image();
+            let worst = panel
+                .as_raw()
+                .iter()
+                .zip(&float)
+                .map(|(&b, &f)| (f64::from(b) - f64::from(f.clamp(0.0, 1.0)) * 255.0).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= 0.6, "{method:?}: the picture's panel is {worst:.2} levels from the measured filter");
+        }
         assert_clean(&device);
     }
 }

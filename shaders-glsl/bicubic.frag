@@ -7,6 +7,13 @@
 
 layout(set = 0, binding = 0) uniform sampler2D tex; // NEAREST or LINEAR sampler, clamp to edge
 
+layout(push_constant) uniform Push {
+    // uv = in_uv * scale + offset: the window's pan and zoom; (1, 1) and (0, 0) leave the
+    // coordinates exactly as they are (the measurements and the picture).
+    vec2 scale;
+    vec2 offset;
+} push;
+
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
 
@@ -72,13 +79,14 @@ vec4 bspline_four_fetches(vec2 uv) {
 }
 
 void main() {
+    vec2 uv = in_uv * push.scale + push.offset;
 #if defined(HARDWARE)
-    out_color = texture(tex, in_uv);          // nearest or bilinear, as the sampler says
+    out_color = texture(tex, uv);             // nearest or bilinear, as the sampler says
 #elif defined(BSPLINE16)
-    out_color = sixteen_taps(in_uv, false);
+    out_color = sixteen_taps(uv, false);
 #elif defined(BSPLINE4)
-    out_color = bspline_four_fetches(in_uv);
+    out_color = bspline_four_fetches(uv);
 #elif defined(CATMULLROM16)
-    out_color = sixteen_taps(in_uv, true);
+    out_color = sixteen_taps(uv, true);
 #endif
 }

@@ -27,6 +27,7 @@ use std::time::Duration;
 
 use parvo::measure::metrics::flip_mean;
 use parvo::measure::screenshot::output_dir;
+use parvo::text::label::GridLayout;
 use xvfb::{validation_messages, WindowedLesson, Xvfb};
 
 /// The window against the PNG: the same device, the same recorded commands, then a blit of
@@ -70,9 +71,14 @@ fn lesson(name: &str) -> PathBuf {
     path
 }
 
+/// The folder of one test's files.
+fn scratch_dir(test: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("parvo-window-{test}-{}", std::process::id()))
+}
+
 /// A fresh folder for one test's files.
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("parvo-window-{test}-{}", std::process::id()));
+    let dir = scratch_dir(test);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("scratch folder");
     dir
@@ -391,5 +397,33 @@ fn task7_window_follows_keys_and_the_camera() {
     assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "a drag turns the camera");
     press(&x, &mut w, "r", "sphere, the picture's camera", "task7-r", &png(&out, "task7_mesh_obj_sphere.png"));
     resize_storm(&x, &w, (240, 160));
+    close_and_check(&x, w);
+}
+
+/// Cell `index` of a labelled picture laid out as `layout`: the labelled grid of that one panel.
+fn cell(picture: &image::RgbaImage, layout: &GridLayout, index: usize) -> image::RgbaImage {
+    let [x, y, w, h] = layout.cell_rect(index);
+    image::imageops::crop_imm(picture, x, y, w, h).to_image()
+}
+
+/// The window of a labelled multi-panel lesson shows one panel alone after `key`: resized to one
+/// labelled cell of `panel` pixels, it then shows cell `index` of the headless picture (its panel
+/// drawn in a viewport at another place, the same up to float rounding).
+fn one_panel(x: &Xvfb, w: &mut WindowedLesson, key: &str, status: &str, test: &str, expected: &image::RgbaImage) {
+    let (cw, ch) = expected.dimensions();
+    x.resize(w.window, cw, ch);
+    press(x, w, key, status, test, expected);
+}
+
+#[test]
+fn lesson08_window_matches_headless_and_shows_one_filter() {
+    let x = Xvfb::start();
+    // 16 texels magnified 4×: five 64-pixel panels, a small window.
+    let args = ["--zoom", "4"];
+    let mut w = window_matches_headless(&x, "08_bicubic", &args, "08_bicubic.png", "all five filters");
+    let picture = png(&scratch_dir("08_bicubic"), "08_bicubic.png");
+    let layout = GridLayout::new(5, 5, (64, 64)).unwrap();
+    assert!(flip_mean(&cell(&picture, &layout, 0), &cell(&picture, &layout, 1)) > 0.01, "nearest and bilinear differ");
+    one_panel(&x, &mut w, "2", "bilinear alone", "08-2", &cell(&picture, &layout, 1));
     close_and_check(&x, w);
 }

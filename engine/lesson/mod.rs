@@ -164,17 +164,23 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     publish(&tmp, path)
 }
 
+/// The dark gap between and around the cells of [`grid`], in pixels.
+pub const GRID_GAP: u32 = 4;
+
+/// The grey of [`grid`]'s gaps (and of the caption bands of `text::label`).
+pub const GRID_GREY: u8 = 20;
+
 /// Lays images out in a grid, `columns` wide, with a 4-pixel dark gap: lessons put the cases
 /// they compare side by side in one PNG. Cells take the size of the largest image.
 pub fn grid(images: &[&image::RgbaImage], columns: usize) -> image::RgbaImage {
-    const GAP: u32 = 4;
+    const GAP: u32 = GRID_GAP;
     let columns = columns.max(1);
     let rows = images.len().div_ceil(columns);
     let cw = images.iter().map(|i| i.width()).max().unwrap_or(1);
     let ch = images.iter().map(|i| i.height()).max().unwrap_or(1);
     let w = columns as u32 * cw + (columns as u32 + 1) * GAP;
     let h = rows as u32 * ch + (rows as u32 + 1) * GAP;
-    let mut out = image::RgbaImage::from_pixel(w, h, image::Rgba([20, 20, 20, 255]));
+    let mut out = image::RgbaImage::from_pixel(w, h, image::Rgba([GRID_GREY, GRID_GREY, GRID_GREY, 255]));
     for (i, img) in images.iter().enumerate() {
         let (c, r) = ((i % columns) as u32, (i / columns) as u32);
         image::imageops::replace(&mut out, *img, i64::from(GAP + c * (cw + GAP)), i64::from(GAP + r * (ch + GAP)));

@@ -2,11 +2,14 @@
 //! named after what it shows, and its module doc says which lesson teaches it:
 //! the projected-UV icosphere (lesson 02), the UV precision experiment (lesson 03), the
 //! magnifier with its bicubic filters (lesson 08), the tilted ground plane (lessons 06 and
-//! 07), one sphere draw (Task #6) and the textured quad (lessons 01 and 03).
+//! 07), one sphere draw (Task #6), the textured quad (lessons 01 and 03), and the labelled
+//! panel grid the multi-panel lessons (08 to 10) draw their pictures in.
 
 pub mod affine;
 pub mod earth;
 pub mod magnifier;
+pub mod magnify_pass;
+pub mod panel_grid;
 pub mod plane;
 pub mod projection;
 pub mod sphere_pass;
