@@ -6,6 +6,7 @@ layout(push_constant) uniform Push {
     vec4 material;  // the material's diffuse colour (alpha: its opacity)
     vec4 constant;  // the constant colour of the BLEND mode
     vec4 light;     // direction towards the light (xyz), in view space
+    vec4 view;      // the window's pan and zoom: uv = in_uv * view.xy + view.zw
     int mode;       // 0 replace, 1 modulate, 2 blend
     int flat_lit;   // 1: no sphere, every pixel gets the material colour unlit (for tests)
 } push;
@@ -14,13 +15,15 @@ layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
 
 void main() {
+    // (1, 1, 0, 0) leaves every coordinate exactly as it is: the picture and the tests.
+    vec2 uv = in_uv * push.view.xy + push.view.zw;
     vec4 lit;
     if (push.flat_lit == 1) {
         lit = push.material;
     } else {
         // A unit sphere seen from the front, drawn per pixel: inside the circle its normal is
         // (x, y, sqrt(1 - x^2 - y^2)) with y up.
-        vec2 p = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
+        vec2 p = vec2(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
         float r2 = dot(p, p);
         if (r2 > 1.0) {
             out_color = vec4(0.0);
@@ -32,7 +35,7 @@ void main() {
         lit = vec4(push.material.rgb * (0.15 + 0.85 * diffuse), push.material.a);
     }
     // Planar projection: the texture is laid onto the sphere straight from the front (u, v).
-    vec4 t = texture(tex, in_uv);
+    vec4 t = texture(tex, uv);
     if (push.mode == 0) {
         out_color = t;                                   // replace: the texture only
     } else if (push.mode == 1) {

@@ -427,3 +427,26 @@ fn lesson08_window_matches_headless_and_shows_one_filter() {
     one_panel(&x, &mut w, "2", "bilinear alone", "08-2", &cell(&picture, &layout, 1));
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson09_window_follows_keys_and_the_light() {
+    let x = Xvfb::start();
+    let args = ["--size", "48"];
+    let mut w = window_matches_headless(&x, "09_texture_material", &args, "09_texture_material.png", "all eight modes");
+    let out = scratch("09-red");
+    headless("09_texture_material", &["--size", "48", "--material", "1,0.2,0.2"], &out);
+    let red = png(&out, "09_texture_material.png");
+    assert!(flip_mean(&red, &png(&scratch_dir("09_texture_material"), "09_texture_material.png")) > 0.01);
+    // `c`: the next material, the "try this" red; `8`: the material alone, one cell of it.
+    press(&x, &mut w, "c", "all eight modes, material 1.00,0.20,0.20", "09-c", &red);
+    let layout = GridLayout::new(8, 4, (48, 48)).unwrap();
+    one_panel(&x, &mut w, "8", "material only alone", "09-8", &cell(&red, &layout, 7));
+    // A right-button drag moves the light: the status says where, the picture changes.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "20", "40"]);
+    x.xdotool(&["mousedown", "3", "mousemove_relative", "--sync", "40", "0", "mouseup", "3"]);
+    let moved = w.wait_for("status: material only alone", PATIENCE);
+    assert!(!moved.contains("light -0.50,0.60,0.60"), "{moved}");
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "the light moved");
+    close_and_check(&x, w);
+}
