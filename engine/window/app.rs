@@ -465,7 +465,10 @@ impl<S: Scene> ApplicationHandler for App<S> {
                 self.redraw = false;
                 self.draw_frame(event_loop)
             }
-            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+            // Synthetic presses are winit's replay of the keys held down when the window gains
+            // focus: a key typed just as the focus arrives (the tests focus, then type) would
+            // count twice, so only real presses count.
+            WindowEvent::KeyboardInput { event, is_synthetic: false, .. } if event.state == ElementState::Pressed => {
                 match event.physical_key {
                     PhysicalKey::Code(code) => self.key(event_loop, code, event.repeat),
                     PhysicalKey::Unidentified(_) => Ok(()),
