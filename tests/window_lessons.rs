@@ -450,3 +450,33 @@ fn lesson09_window_follows_keys_and_the_light() {
     assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "the light moved");
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson10_window_toggles_the_map_the_light_and_the_view() {
+    let x = Xvfb::start();
+    let args = ["--size", "64"];
+    let mut w = window_matches_headless(&x, "10_normal_mapping", &args, "10_normal_mapping.png", "four views");
+    let dir = scratch_dir("10_normal_mapping");
+    let (views, maps) = (png(&dir, "10_normal_mapping.png"), png(&dir, "10_normal_map.png"));
+    let layout = GridLayout::new(4, 2, (64, 64)).unwrap();
+    let cells: Vec<image::RgbaImage> = (0..4).map(|i| cell(&views, &layout, i)).collect();
+    assert!(flip_mean(&cells[0], &cells[1]) > 0.01, "the map changes the lit plane");
+    // Each key shows one view alone; the four keys go through the picture's four panels.
+    one_panel(&x, &mut w, "m", "vertex normal, lit, light", "10-m", &cells[0]);
+    press(&x, &mut w, "m", "normal map, lit, light", "10-mm", &cells[1]);
+    press(&x, &mut w, "l", "normal map, light off", "10-l", &cells[2]);
+    x.key(w.window, "l");
+    w.wait_for("status: normal map, lit, light", PATIENCE);
+    press(&x, &mut w, "g", "normal map, lit, grazing", "10-g", &cells[3]);
+    // A right-button drag moves the light: the status says where, the shading changes.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "30", "50"]);
+    x.xdotool(&["mousedown", "3", "mousemove_relative", "--sync", "30", "0", "mouseup", "3"]);
+    let moved = w.wait_for("status: normal map, lit, grazing", PATIENCE);
+    assert!(!moved.contains("azimuth 135°, elevation 30°"), "{moved}");
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "the light moved");
+    // → goes to the second picture, the height field and the normal map.
+    x.resize(w.window, maps.width(), maps.height());
+    press(&x, &mut w, "Right", "height field and normal map", "10-right", &maps);
+    close_and_check(&x, w);
+}
