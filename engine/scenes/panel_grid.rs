@@ -35,8 +35,9 @@ struct Push {
     dy: [f32; 4],
 }
 
-/// What fills a panel's place in the backdrop, under the panel: the grid's grey, or a
-/// checkerboard under a panel with transparent parts (lesson 09).
+/// What fills a panel's place in the backdrop, under the panel: the grid's grey, the colour
+/// a lesson clears behind its drawing (lesson 10), or a checkerboard under panels with
+/// transparent parts (lesson 09).
 pub type PanelBackground = fn(u32, u32) -> image::RgbaImage;
 
 /// The grid's grey: panels that cover their place entirely.
