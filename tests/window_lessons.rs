@@ -8,6 +8,8 @@
 //!   matches the headless picture of the new setting; a resize storm recreates the swapchain
 //!   without a validation message and the last capture has the new size; closing the window
 //!   exits 0;
+//! * 08, 09 and 10 (labelled multi-panel pictures): a key that shows one panel alone, in a
+//!   window of one cell's size, matches that cell of the headless picture;
 //! * 06 and Task #6 for 1,000 frames with synchronization validation: no message, no Vulkan
 //!   object or allocation made after the first frame, resident memory after frame 1,000
 //!   within 5 MB of frame 100.
@@ -27,6 +29,7 @@ use std::time::Duration;
 
 use parvo::measure::metrics::flip_mean;
 use parvo::measure::screenshot::output_dir;
+use parvo::text::label::GridLayout;
 use xvfb::{validation_messages, WindowedLesson, Xvfb};
 
 /// The window against the PNG: the same device, the same recorded commands, then a blit of
@@ -70,9 +73,14 @@ fn lesson(name: &str) -> PathBuf {
     path
 }
 
+/// The folder of one test's files.
+fn scratch_dir(test: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("parvo-window-{test}-{}", std::process::id()))
+}
+
 /// A fresh folder for one test's files.
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("parvo-window-{test}-{}", std::process::id()));
+    let dir = scratch_dir(test);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("scratch folder");
     dir
@@ -395,5 +403,86 @@ fn task7_window_follows_keys_and_the_camera() {
     assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "a drag turns the camera");
     press(&x, &mut w, "r", "sphere, the picture's camera", "task7-r", &png(&out, "task7_mesh_obj_sphere.png"));
     resize_storm(&x, &w, (240, 160));
+    close_and_check(&x, w);
+}
+
+/// Cell `index` of a labelled picture laid out as `layout`: the labelled grid of that one panel.
+fn cell(picture: &image::RgbaImage, layout: &GridLayout, index: usize) -> image::RgbaImage {
+    let [x, y, w, h] = layout.cell_rect(index);
+    image::imageops::crop_imm(picture, x, y, w, h).to_image()
+}
+
+/// The window of a labelled multi-panel lesson shows one panel alone after `key`: resized to one
+/// labelled cell of `panel` pixels, it then shows cell `index` of the headless picture (its panel
+/// drawn in a viewport at another place, the same up to float rounding).
+fn one_panel(x: &Xvfb, w: &mut WindowedLesson, key: &str, status: &str, test: &str, expected: &image::RgbaImage) {
+    let (cw, ch) = expected.dimensions();
+    x.resize(w.window, cw, ch);
+    press(x, w, key, status, test, expected);
+}
+
+#[test]
+fn lesson08_window_matches_headless_and_shows_one_filter() {
+    let x = Xvfb::start();
+    // 16 texels magnified 4×: five 64-pixel panels, a small window.
+    let args = ["--zoom", "4"];
+    let mut w = window_matches_headless(&x, "08_bicubic", &args, "08_bicubic.png", "all five filters");
+    let picture = png(&scratch_dir("08_bicubic"), "08_bicubic.png");
+    let layout = GridLayout::new(5, 5, (64, 64)).unwrap();
+    assert!(flip_mean(&cell(&picture, &layout, 0), &cell(&picture, &layout, 1)) > 0.01, "nearest and bilinear differ");
+    one_panel(&x, &mut w, "2", "bilinear alone", "08-2", &cell(&picture, &layout, 1));
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson09_window_follows_keys_and_the_light() {
+    let x = Xvfb::start();
+    let args = ["--size", "48"];
+    let mut w = window_matches_headless(&x, "09_texture_material", &args, "09_texture_material.png", "all eight modes");
+    let out = scratch("09-red");
+    headless("09_texture_material", &["--size", "48", "--material", "1,0.2,0.2"], &out);
+    let red = png(&out, "09_texture_material.png");
+    assert!(flip_mean(&red, &png(&scratch_dir("09_texture_material"), "09_texture_material.png")) > 0.01);
+    // `c`: the next material, the "try this" red; `8`: the material alone, one cell of it.
+    press(&x, &mut w, "c", "all eight modes, material 1.00,0.20,0.20", "09-c", &red);
+    let layout = GridLayout::new(8, 4, (48, 48)).unwrap();
+    one_panel(&x, &mut w, "8", "material only alone", "09-8", &cell(&red, &layout, 7));
+    // A right-button drag moves the light: the status says where, the picture changes.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "20", "40"]);
+    x.xdotool(&["mousedown", "3", "mousemove_relative", "--sync", "40", "0", "mouseup", "3"]);
+    let moved = w.wait_for("status: material only alone", PATIENCE);
+    assert!(!moved.contains("light -0.50,0.60,0.60"), "{moved}");
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "the light moved");
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson10_window_toggles_the_map_the_light_and_the_view() {
+    let x = Xvfb::start();
+    let args = ["--size", "64"];
+    let mut w = window_matches_headless(&x, "10_normal_mapping", &args, "10_normal_mapping.png", "four views");
+    let dir = scratch_dir("10_normal_mapping");
+    let (views, maps) = (png(&dir, "10_normal_mapping.png"), png(&dir, "10_normal_map.png"));
+    let layout = GridLayout::new(4, 2, (64, 64)).unwrap();
+    let cells: Vec<image::RgbaImage> = (0..4).map(|i| cell(&views, &layout, i)).collect();
+    assert!(flip_mean(&cells[0], &cells[1]) > 0.01, "the map changes the lit plane");
+    // Each key shows one view alone; the four keys go through the picture's four panels.
+    one_panel(&x, &mut w, "m", "vertex normal, lit, light", "10-m", &cells[0]);
+    press(&x, &mut w, "m", "normal map, lit, light", "10-mm", &cells[1]);
+    press(&x, &mut w, "l", "normal map, light off", "10-l", &cells[2]);
+    x.key(w.window, "l");
+    w.wait_for("status: normal map, lit, light", PATIENCE);
+    press(&x, &mut w, "g", "normal map, lit, grazing", "10-g", &cells[3]);
+    // A right-button drag moves the light: the status says where, the shading changes.
+    let before = x.settled_capture(w.window, Duration::from_secs(10));
+    x.xdotool(&["mousemove", "--window", &w.window.to_string(), "30", "50"]);
+    x.xdotool(&["mousedown", "3", "mousemove_relative", "--sync", "30", "0", "mouseup", "3"]);
+    let moved = w.wait_for("status: normal map, lit, grazing", PATIENCE);
+    assert!(!moved.contains("azimuth 135°, elevation 30°"), "{moved}");
+    assert_ne!(x.settled_capture(w.window, Duration::from_secs(10)), before, "the light moved");
+    // → goes to the second picture, the height field and the normal map.
+    x.resize(w.window, maps.width(), maps.height());
+    press(&x, &mut w, "Right", "height field and normal map", "10-right", &maps);
     close_and_check(&x, w);
 }
