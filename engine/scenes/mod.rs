@@ -2,10 +2,12 @@
 //! named after what it shows, and its module doc says which lesson teaches it:
 //! the projected-UV icosphere (lesson 02), the UV precision experiment (lesson 03), the
 //! magnifier with its bicubic filters (lesson 08), the tilted ground plane (lessons 06 and
-//! 07), one sphere draw (Task #6) and the textured quad (lessons 01 and 03).
+//! 07), one sphere draw (Task #6) and the textured quad (lessons 01 and 03); and the frame
+//! of a labelled multi-panel picture that a scene draws over its panels (lessons 02 to 04).
 
 pub mod affine;
 pub mod earth;
+pub mod labelled_panels;
 pub mod magnifier;
 pub mod plane;
 pub mod projection;
