@@ -30,67 +30,266 @@
 //!
 //! ## Output
 //! - `out/02_projected_uvs.png`: planar, cylindrical and spherical CPU projections on an
-//!   icosphere (seam vertices duplicated), seen from above so the north pole shows.
+//!   icosphere (seam vertices duplicated), seen from above so the north pole shows; each
+//!   panel is labelled with its projection.
 //! - `out/02_projected_uvs_seam.png`: the per-pixel spherical projection looking at the seam:
 //!   naive, `textureGrad`, Tarini; below, the same with each mip level in its own colour.
 //!
+//! Both pictures are drawn by one scene (below), panel by panel into viewports of one pass,
+//! with the caption bands drawn over the gaps (`parvo::scenes::labelled_panels`): the window
+//! shows exactly the PNG. The seam counts the lesson prints are measured on separate,
+//! unlabelled images of the per-pixel views.
+//!
+//! ## In a window
+//! `--window` shows the three projections; drag turns the spheres (the camera orbits them,
+//! all panels together) and the wheel moves it closer or further, so the seam at the back and
+//! the crowded texels at the poles can be looked at from any side. `d` switches the CPU seam
+//! split (the duplicated vertices) off and on: watch the smeared column appear at the back;
+//! `r` brings the picture's camera back, `→` shows the seam picture.
+//!
 //! ## Try this
-//! - `--no-seam-split` and find the smeared column of triangles in the two wrapped panels.
+//! - `--no-seam-split --yaw 180` and find the smeared column of triangles in the two wrapped
+//!   panels (the seam is at the back; from the front only its end at the pole shows).
 //! - Look at the level colours near the pole in the second row: the LOD rises there for a
 //!   real reason (texels crowd together), unlike at the seam.
+//! - `--window`, drag the spheres round to their back (the seam), then press `d`.
 
 use std::process::ExitCode;
+use std::sync::Arc;
 
-use clap::Parser;
-use glam::Vec2;
-use parvo::geometry::uv_projection::Projection;
-use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::scenes::projection::{level_of, PerPixel, ProjectionScene};
-use parvo::Result;
+use glam::Vec3;
+use parvo::geometry::camera::Camera;
+use parvo::geometry::orbit::Orbit;
+use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
+use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::labelled_panels::{LabelledPanels, PanelLayout};
+use parvo::scenes::projection::{self, level_of, PerPixel, ProjectionPass, ProjectionScene, PROJECTION_FORMAT};
+use parvo::vulkan::offscreen::Load;
+use parvo::{Device, Result};
 
 /// Lesson 02: projected texture coordinates on the CPU and per pixel.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 02: planar, cylindrical and spherical texture coordinates; seams and poles")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// Skip the CPU seam fix (duplicated vertices) to see what it repairs.
     #[arg(long)]
     no_seam_split: bool,
+    /// Turn the camera of the projections picture around the spheres by this many degrees
+    /// (180: their back, where the seam of the two wrapped projections is).
+    #[arg(long, value_name = "DEGREES", default_value_t = 0.0, allow_hyphen_values = true, value_parser = parse_yaw)]
+    yaw: f32,
     /// Size of each panel in pixels.
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(32..=4096))]
     size: u32,
 }
 
-/// The three CPU projections side by side.
-fn projections_picture(scene: &ProjectionScene, split: bool) -> Result<image::RgbaImage> {
-    let panels = [
-        scene.draw_cpu(Projection::Planar { min: Vec2::splat(-1.0), max: Vec2::splat(1.0) }, split)?,
-        scene.draw_cpu(Projection::Cylindrical { y_min: -1.0, y_max: 1.0 }, split)?,
-        scene.draw_cpu(Projection::Spherical, split)?,
-    ];
-    Ok(grid(&panels.iter().collect::<Vec<_>>(), 3))
+fn parse_yaw(s: &str) -> std::result::Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(d) if (-360.0..=360.0).contains(&d) => Ok(d),
+        _ => Err(format!("{s:?}: an angle in degrees from -360 to 360")),
+    }
 }
 
-/// The seam picture: textured and level-coded, for the three per-pixel variants.
-fn seam_picture(scene: &ProjectionScene) -> Result<image::RgbaImage> {
-    let mut panels = Vec::new();
-    for coded in [false, true] {
-        for v in PerPixel::ALL {
-            panels.push(scene.draw_per_pixel(v, coded)?.0);
+/// The lesson's two pictures, in the order `←`/`→` steps through them.
+const PICTURES: [&str; 2] = ["02_projected_uvs", "02_projected_uvs_seam"];
+
+/// The captions of the projections picture, one per projection of `projection::projections()`.
+const PROJECTION_LABELS: [&str; 3] = ["planar", "cylindrical", "spherical"];
+
+/// The captions of the seam picture: the three per-pixel variants, textured, then level-coded.
+const SEAM_LABELS: [&str; 6] =
+    ["naive texture()", "textureGrad", "Tarini's two u", "naive: mip levels", "textureGrad: levels", "Tarini: levels"];
+
+/// The panels of picture `index` and how many columns they take.
+fn labels(index: usize) -> (&'static [&'static str], usize) {
+    if index == 0 {
+        (&PROJECTION_LABELS, 3)
+    } else {
+        (&SEAM_LABELS, 3)
+    }
+}
+
+/// The size of picture `index` with square panels of `panel` pixels.
+fn picture_size(index: usize, panel: u32) -> Result<(u32, u32)> {
+    let (labels, columns) = labels(index);
+    Ok(PanelLayout::around(labels, columns, (panel, panel))?.size())
+}
+
+/// Behind the panels: the sphere's background (the gaps and captions are drawn over it).
+const BACKGROUND: [f32; 4] = [0.1, 0.1, 0.12, 1.0];
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("d", "duplicated seam vertices on/off (the CPU seam split)"),
+    ("r", "back to the picture's camera"),
+    ("drag", "turn the spheres (the camera orbits them)"),
+    ("wheel", "closer / further"),
+];
+
+/// The lesson as one scene: which picture, the seam split, and the camera (the picture's own,
+/// or one the student has orbited). Both pictures are grids of panels drawn in one pass.
+struct ProjectedUvScene {
+    pass: ProjectionPass,
+    panels: [LabelledPanels; 2],
+    picture: usize,
+    split: bool,
+    start_split: bool,
+    /// `--yaw` in degrees: where the projections picture's camera stands.
+    yaw: f32,
+    /// `None`: the picture's camera; `Some`: the student's, after a drag or a wheel notch.
+    orbit: Option<Orbit>,
+}
+
+impl ProjectedUvScene {
+    fn new(device: &Arc<Device>, split: bool, yaw: f32) -> Result<Self> {
+        let target = TargetDesc { format: PROJECTION_FORMAT, depth: true };
+        let make = |index| {
+            let (labels, columns) = labels(index);
+            LabelledPanels::new(device, labels, columns, target)
+        };
+        let panels = [make(0)?, make(1)?];
+        let pass = ProjectionPass::new(device)?;
+        Ok(ProjectedUvScene { pass, panels, picture: 0, split, start_split: split, yaw, orbit: None })
+    }
+
+    /// The picture's own camera position and up direction.
+    fn picture_eye(&self) -> (Vec3, Vec3) {
+        if self.picture == 0 {
+            // Turned about the vertical axis; at 0° exactly the engine's eye (no rounding).
+            let eye = if self.yaw == 0.0 {
+                projection::PROJECTION_EYE
+            } else {
+                glam::Mat3::from_rotation_y(self.yaw.to_radians()) * projection::PROJECTION_EYE
+            };
+            (eye, Vec3::Y)
+        } else {
+            (projection::SEAM_EYE, projection::seam_up())
         }
     }
-    let mut picture = grid(&panels.iter().collect::<Vec<_>>(), 3);
-    // The background was cleared with alpha 0 (to tell it from the sphere); show it opaque.
-    picture.pixels_mut().for_each(|p| p[3] = 255);
-    Ok(picture)
+
+    /// The orbit that starts at the picture's camera.
+    fn picture_orbit(&self) -> Orbit {
+        let eye = self.picture_eye().0.as_dvec3();
+        let d = eye.length();
+        Orbit::new(eye.x.atan2(eye.z).to_degrees(), (eye.y / d).asin().to_degrees(), d, (1.5, 8.0))
+    }
+
+    /// The camera of every panel of the current picture, for panels of `aspect`.
+    fn camera(&self, aspect: f32) -> Camera {
+        let (eye, up) = match &self.orbit {
+            None => self.picture_eye(),
+            Some(orbit) => (orbit.eye(Vec3::ZERO), self.picture_eye().1),
+        };
+        projection::camera(eye, up, aspect)
+    }
+}
+
+impl Scene for ProjectedUvScene {
+    fn name(&self) -> &str {
+        "02_projected_uvs"
+    }
+
+    fn status(&self) -> String {
+        let camera = if self.orbit.is_some() { "your camera" } else { "the picture's camera" };
+        if self.picture == 0 {
+            let split = if self.split { "seam vertices duplicated" } else { "seam split off" };
+            format!("CPU projections planar | cylindrical | spherical, {split}, {camera}")
+        } else {
+            format!("per-pixel spherical UVs: naive | textureGrad | Tarini, textured and level-coded, {camera}")
+        }
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            Key::Char('d') => self.split = !self.split,
+            Key::Char('r') => self.orbit = None,
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        let start = self.picture_orbit();
+        self.orbit.get_or_insert(start).pointer(input)
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        self.picture = index.min(PICTURES.len() - 1);
+        self.split = self.start_split;
+        self.orbit = None;
+        Ok(())
+    }
+
+    fn picture(&self) -> Option<usize> {
+        // The seam picture does not show the CPU meshes, so the split does not change it.
+        let own = self.orbit.is_none() && (self.picture == 1 || self.split == self.start_split);
+        own.then_some(self.picture)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: PROJECTION_FORMAT, depth: true }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        for panels in &mut self.panels {
+            panels.resize(width, height)?;
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let panels = &self.panels[self.picture];
+        let (w, h) = panels.layout().panel();
+        let camera = self.camera(w as f32 / h as f32);
+        let (pass, picture, split) = (&self.pass, self.picture, self.split);
+        frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
+            for i in 0..panels.layout().len() {
+                panels.viewport(cmd, i);
+                if picture == 0 {
+                    pass.record_cpu(cmd, i, split, &camera);
+                } else {
+                    pass.record_per_pixel(cmd, PerPixel::ALL[i % 3], i >= 3, &camera);
+                }
+            }
+            panels.draw_frame(cmd);
+            Ok(())
+        })
+    }
+}
+
+/// Picture `index` with panels of `panel` pixels, drawn by the scene the window shows.
+fn render_picture(
+    device: &Arc<Device>,
+    scene: &mut ProjectedUvScene,
+    index: usize,
+    panel: u32,
+) -> Result<image::RgbaImage> {
+    scene.show_picture(index)?;
+    render_headless(device, scene, picture_size(index, panel)?, 0.0)
 }
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
+    let mut scene = ProjectedUvScene::new(&device, !args.no_seam_split, args.yaw)?;
+    for (index, name) in PICTURES.iter().enumerate() {
+        let picture = render_picture(&device, &mut scene, index, args.size)?;
+        save_png(&args.common.out.join(format!("{name}.png")), &picture)?;
+    }
+    drop(scene);
+    // The seam, measured on the per-pixel views one at a time (unlabelled, background marked).
     let scene = ProjectionScene::new(&device, args.size)?;
-    save_png(&args.common.out.join("02_projected_uvs.png"), &projections_picture(&scene, !args.no_seam_split)?)?;
-    save_png(&args.common.out.join("02_projected_uvs_seam.png"), &seam_picture(&scene)?)?;
     let (w, h) = (args.size, args.size);
     let seam = parvo::measure::lod_check::seam_mask(&scene.seam_camera(), w, h);
     for v in PerPixel::ALL {
@@ -102,8 +301,13 @@ fn run(args: Args) -> Result<()> {
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let size = match picture_size(0, args.size) {
+        Ok(size) => size,
+        Err(e) => return lesson::main(|| Err(e)),
+    };
+    let (window, common, split, yaw) = (args.window.clone(), args.common.clone(), !args.no_seam_split, args.yaw);
+    lesson::run(window, common, size, |device| ProjectedUvScene::new(device, split, yaw), || run(args))
 }
 
 #[cfg(test)]
@@ -172,13 +376,14 @@ mod tests {
 
     /// Smoothly lit spheres with a grid: a mean FLIP of 0.01 absorbs other CPUs' rounding; the
     /// seam line alone (one column) is caught by the 99.9th percentile bound in the seam picture.
+    /// The pictures are the lesson's own, captions included, at 160-pixel panels.
     #[test]
     fn screenshots() {
         let device = lavapipe();
-        let scene = ProjectionScene::new(&device, 160).unwrap();
+        let mut scene = ProjectedUvScene::new(&device, true, 0.0).unwrap();
         let t = Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) };
-        check_screenshot("02_projected_uvs", &projections_picture(&scene, true).unwrap(), t);
-        check_screenshot("02_projected_uvs_seam", &seam_picture(&scene).unwrap(), t);
+        check_screenshot("02_projected_uvs", &render_picture(&device, &mut scene, 0, 160).unwrap(), t);
+        check_screenshot("02_projected_uvs_seam", &render_picture(&device, &mut scene, 1, 160).unwrap(), t);
         assert_clean(&device);
     }
 }

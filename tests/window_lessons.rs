@@ -393,3 +393,27 @@ fn task7_window_follows_keys_and_the_camera() {
     resize_storm(&x, &w, (240, 160));
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson02_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    // From behind (--yaw 180), where the seam of the wrapped projections is.
+    let args = ["--size", "96", "--yaw", "180"];
+    let mut w = window_matches_headless(&x, "02_projected_uvs", &args, "02_projected_uvs.png", "CPU projections");
+    let out = scratch("02-keys");
+    headless("02_projected_uvs", &args, &out);
+    let split = png(&out, "02_projected_uvs.png");
+    // The same pictures without the CPU seam split (the seam picture does not depend on it).
+    let unsplit_out = scratch("02-unsplit");
+    headless("02_projected_uvs", &["--size", "96", "--yaw", "180", "--no-seam-split"], &unsplit_out);
+    let (unsplit, seam) = (png(&unsplit_out, "02_projected_uvs.png"), png(&unsplit_out, "02_projected_uvs_seam.png"));
+    // The smeared column is one triangle wide in two of the three panels: measured FLIP 0.018
+    // at 96-pixel panels, nine times SAME_PICTURE, so a window that ignored the key would fail.
+    let smear = flip_mean(&split, &unsplit);
+    assert!(smear > 5.0 * SAME_PICTURE, "the unsplit seam must show from behind: FLIP {smear}");
+    press(&x, &mut w, "d", "CPU projections planar | cylindrical | spherical, seam split off", "02-d", &unsplit);
+    // → shows the seam picture (its own split): a window of its size shows its PNG.
+    x.resize(w.window, seam.width(), seam.height());
+    press(&x, &mut w, "Right", "per-pixel spherical UVs", "02-right", &seam);
+    close_and_check(&x, w);
+}

@@ -11,8 +11,10 @@
 //!   parameter, and Tarini's two-u trick ([`PerPixel`]).
 //!
 //! A level-coded texture (each mip level one flat colour, [`LEVEL_COLOURS`]) shows which
-//! level every pixel read. The lesson draws the pictures; the texture-coordinate report counts
-//! the seam's wrong-level pixels and times each variant with the same scene.
+//! level every pixel read. [`ProjectionPass`] records either into a pass the caller owns:
+//! lesson 02 draws its labelled pictures (in a window or as PNGs) from it, panel by panel;
+//! [`ProjectionScene`] draws one per-pixel view into a target of its own, for the seam counts
+//! of the lesson and the texture-coordinate report, which also times each variant.
 
 use std::sync::Arc;
 
@@ -95,19 +97,43 @@ pub fn level_of(pixel: image::Rgba<u8>) -> u32 {
     ((f32::from(pixel[0]) / 28.0).round() as u32).min(8)
 }
 
-/// The lesson's GPU resources.
-pub struct ProjectionScene {
-    // Drop order: target and pipelines, then sets, then samplers and images.
-    target: OffscreenTarget,
+/// The colour format of every projection picture: the level-coded texture must reach the
+/// image as stored (a test reads the level back from the red channel), so no sRGB encoding.
+pub const PROJECTION_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The three CPU projections of lesson 02, in the order of its picture.
+pub fn projections() -> [Projection; 3] {
+    [
+        Projection::Planar { min: Vec2::splat(-1.0), max: Vec2::splat(1.0) },
+        Projection::Cylindrical { y_min: -1.0, y_max: 1.0 },
+        Projection::Spherical,
+    ]
+}
+
+/// An icosphere with CPU-projected UVs on the GPU: positions and (u, v) interleaved.
+struct CpuMesh {
+    vertices: Buffer,
+    indices: Buffer,
+    count: u32,
+}
+
+/// The lesson's GPU resources, made once: the two textures, the CPU-UV pipeline and the three
+/// per-pixel ones, the icosphere's positions for the per-pixel path and, for each of the three
+/// projections, its mesh with and without the seam split. Records into a pass the caller
+/// owns ([`ProjectionPass::record_cpu`], [`ProjectionPass::record_per_pixel`]) over a
+/// [`PROJECTION_FORMAT`] target with depth, so lesson 02's window and its PNGs draw the same.
+pub struct ProjectionPass {
+    // Drop order: pipelines, then sets (which keep the samplers and images alive), then buffers.
     mesh_pipeline: GraphicsPipeline,
     per_pixel: Vec<GraphicsPipeline>,
     grid_set: DescriptorSet,
     level_set: DescriptorSet,
-    /// The mesh both paths draw, made once: an icosphere with no UVs of its own.
-    sphere: Icosphere,
-    /// Its positions and indices on the GPU, for the per-pixel path (which reads nothing else).
+    /// The icosphere's positions and indices, for the per-pixel path (which reads nothing else).
     sphere_positions: Buffer,
     sphere_indices: Buffer,
+    sphere_index_count: u32,
+    /// Per projection of [`projections`]: the mesh with the seam split (`[0]`) and without (`[1]`).
+    cpu: Vec<[CpuMesh; 2]>,
     device: Arc<Device>,
 }
 
@@ -123,10 +149,37 @@ struct Push {
 /// front of the default view.
 const LIGHT: [f32; 3] = [-0.4, 0.6, 0.7];
 
-impl ProjectionScene {
-    /// Uploads the textures (with full mip chains), builds the pipelines and a target.
-    pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
-        let unorm = vk::Format::R8G8B8A8_UNORM;
+/// Where the CPU-projection pictures are seen from: in front and above, so the north pole shows.
+pub const PROJECTION_EYE: Vec3 = Vec3::new(0.0, 1.6, 2.6);
+
+/// Where the per-pixel pictures are seen from: behind the sphere (−z), where the seam is.
+pub const SEAM_EYE: Vec3 = Vec3::new(0.0, 1.0, -2.8);
+
+/// The seam view's roll: the GPU takes derivatives per 2×2 pixel quad, so a seam that runs
+/// exactly along a quad boundary hides the problem; slanted by 12°, it crosses quads at every size.
+const SEAM_ROLL_DEG: f32 = 12.0;
+
+/// The lesson's camera at `eye`, looking at the sphere's centre with `up`, for an image of
+/// `aspect` (width over height).
+pub fn camera(eye: Vec3, up: Vec3, aspect: f32) -> Camera {
+    Camera { eye, target: Vec3::ZERO, up, fov_y: 0.75, aspect, near: 0.1, far: 10.0 }
+}
+
+/// The "up" of the seam view, rolled by 12°.
+pub fn seam_up() -> Vec3 {
+    let roll = SEAM_ROLL_DEG.to_radians();
+    Vec3::new(roll.sin(), roll.cos(), 0.0)
+}
+
+/// The camera of the per-pixel pictures: behind the sphere, where the seam is, rolled by 12°.
+pub fn seam_camera(aspect: f32) -> Camera {
+    camera(SEAM_EYE, seam_up(), aspect)
+}
+
+impl ProjectionPass {
+    /// Uploads the textures (with full mip chains), builds the pipelines and the meshes.
+    pub fn new(device: &Arc<Device>) -> Result<Self> {
+        let unorm = PROJECTION_FORMAT;
         // The grid with its full mip chain; UNORM, so each level is a plain average.
         let (grid_image, _) = texture::upload_with_mips(
             device,
@@ -136,8 +189,9 @@ impl ProjectionScene {
             FilterMode::Unorm,
             vk::ImageUsageFlags::empty(),
         )?;
-        let levels_n = grid_image.desc.mip_levels; // 9 for 256×256: 256, 128, ..., 1
-                                                   // The level-coded texture has as many levels, each filled with its own colour.
+        // 9 levels for 256×256: 256, 128, ..., 1. The level-coded texture has as many, each
+        // filled with its own colour.
+        let levels_n = grid_image.desc.mip_levels;
         let desc = ImageDesc {
             mip_levels: levels_n,
             ..ImageDesc::new_2d("level-coded", 256, 256, unorm, vk::ImageUsageFlags::SAMPLED)
@@ -228,22 +282,25 @@ impl ProjectionScene {
                 )
             })
             .collect::<Result<Vec<_>>>()?;
-        let target = OffscreenTarget::new(device, "lesson 02 target", size, size, unorm, true)?;
         let sphere = Icosphere::new(4)?;
         let positions: Vec<f32> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
         let sphere_positions =
             Buffer::with_data(device, "icosphere positions", vk::BufferUsageFlags::VERTEX_BUFFER, &positions)?;
         let sphere_indices =
             Buffer::with_data(device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &sphere.indices)?;
-        Ok(ProjectionScene {
-            target,
+        let cpu = projections()
+            .iter()
+            .map(|&p| Ok([cpu_mesh(device, &sphere, p, true)?, cpu_mesh(device, &sphere, p, false)?]))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(ProjectionPass {
             mesh_pipeline,
             per_pixel,
             grid_set,
             level_set,
-            sphere,
             sphere_positions,
             sphere_indices,
+            sphere_index_count: sphere.indices.len() as u32,
+            cpu,
             device: device.clone(),
         })
     }
@@ -259,56 +316,73 @@ impl ProjectionScene {
         }
     }
 
-    fn camera(&self, eye: Vec3) -> Camera {
-        let (w, h) = self.target.size();
-        Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y: 0.75, aspect: w as f32 / h as f32, near: 0.1, far: 10.0 }
+    /// Inside a pass: the icosphere whose UVs come from projection `index` of
+    /// [`projections`] on the CPU, seam vertices duplicated if `split` (a plane does not wrap
+    /// around, so its two meshes are the same), lit, seen by `camera`.
+    pub fn record_cpu(&self, cmd: vk::CommandBuffer, index: usize, split: bool, camera: &Camera) {
+        let mesh = &self.cpu[index.min(self.cpu.len() - 1)][usize::from(!split)];
+        self.mesh_pipeline.bind(cmd, Some(self.grid_set.set));
+        self.mesh_pipeline.push(cmd, &Self::push(camera, true));
+        draw_indexed(&self.device, cmd, &mesh.vertices, &mesh.indices, mesh.count);
     }
 
-    /// The camera of the per-pixel views: behind the sphere (−z), where the seam is, rolled
-    /// by 12°. The GPU takes derivatives per 2×2 pixel quad, so a seam that runs exactly along
-    /// a quad boundary hides the problem; slanted, it crosses quads at every size.
+    /// Inside a pass: the icosphere with its spherical (u, v) computed per pixel by `variant`;
+    /// with `level_coded` the texture shows which mip level each pixel read, unlit.
+    pub fn record_per_pixel(&self, cmd: vk::CommandBuffer, variant: PerPixel, level_coded: bool, camera: &Camera) {
+        let pipeline = &self.per_pixel[PerPixel::ALL.iter().position(|&v| v == variant).unwrap_or(0)];
+        let set = if level_coded { &self.level_set } else { &self.grid_set };
+        pipeline.bind(cmd, Some(set.set));
+        pipeline.push(cmd, &Self::push(camera, !level_coded));
+        draw_indexed(&self.device, cmd, &self.sphere_positions, &self.sphere_indices, self.sphere_index_count);
+    }
+}
+
+/// The icosphere with UVs from `projection`, its seam split if `split` (except the plane's).
+fn cpu_mesh(device: &Arc<Device>, sphere: &Icosphere, projection: Projection, split: bool) -> Result<CpuMesh> {
+    let mut positions = sphere.positions.clone();
+    let mut indices = sphere.indices.clone();
+    let mut uvs: Vec<Vec2> = project_all(&positions, projection);
+    // A plane does not wrap around, so it has no seam to split.
+    if split && !matches!(projection, Projection::Planar { .. }) {
+        split_seam(&mut positions, &mut uvs, &mut indices)?;
+    }
+    let vertices: Vec<f32> = positions.iter().zip(&uvs).flat_map(|(p, t)| [p.x, p.y, p.z, t.x, t.y]).collect();
+    Ok(CpuMesh {
+        vertices: Buffer::with_data(device, "icosphere vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &vertices)?,
+        indices: Buffer::with_data(device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?,
+        count: indices.len() as u32,
+    })
+}
+
+/// The per-pixel pictures one at a time, into a square target of their own: what the seam
+/// measurements read (lesson 02's counts, the texture-coordinate report), unlabelled.
+pub struct ProjectionScene {
+    // Drop order: the target, then the pass.
+    target: OffscreenTarget,
+    pass: ProjectionPass,
+}
+
+impl ProjectionScene {
+    /// The pass and a `size`×`size` target.
+    pub fn new(device: &Arc<Device>, size: u32) -> Result<Self> {
+        let target = OffscreenTarget::new(device, "lesson 02 target", size, size, PROJECTION_FORMAT, true)?;
+        Ok(ProjectionScene { target, pass: ProjectionPass::new(device)? })
+    }
+
+    /// The camera of the per-pixel views (see [`seam_camera`]) for this target.
     pub fn seam_camera(&self) -> Camera {
-        let roll = 12f32.to_radians();
-        Camera { up: Vec3::new(roll.sin(), roll.cos(), 0.0), ..self.camera(Vec3::new(0.0, 1.0, -2.8)) }
-    }
-
-    /// An icosphere whose UVs come from `projection` on the CPU; seam vertices duplicated
-    /// unless `split` is false. Seen from the front and above (the north pole shows).
-    pub fn draw_cpu(&self, projection: Projection, split: bool) -> Result<image::RgbaImage> {
-        // The UVs differ per projection, so this path builds its own vertex buffer.
-        let mut positions = self.sphere.positions.clone();
-        let mut indices = self.sphere.indices.clone();
-        let mut uvs: Vec<Vec2> = project_all(&positions, projection);
-        // A plane does not wrap around, so it has no seam to split.
-        if split && !matches!(projection, Projection::Planar { .. }) {
-            split_seam(&mut positions, &mut uvs, &mut indices)?;
-        }
-        let vertices: Vec<f32> = positions.iter().zip(&uvs).flat_map(|(p, t)| [p.x, p.y, p.z, t.x, t.y]).collect();
-        let vb = Buffer::with_data(&self.device, "icosphere vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &vertices)?;
-        let ib = Buffer::with_data(&self.device, "icosphere indices", vk::BufferUsageFlags::INDEX_BUFFER, &indices)?;
-        let push = Self::push(&self.camera(Vec3::new(0.0, 1.6, 2.6)), true);
-        self.target.render("cpu projection", [0.1, 0.1, 0.12, 1.0], |cmd| {
-            self.mesh_pipeline.bind(cmd, Some(self.grid_set.set));
-            self.mesh_pipeline.push(cmd, &push);
-            draw_indexed(&self.device, cmd, &vb, &ib, indices.len() as u32);
-            Ok(())
-        })?;
-        self.target.read_rgba8()
+        let (w, h) = self.target.size();
+        seam_camera(w as f32 / h as f32)
     }
 
     /// The per-pixel spherical projection seen from behind (−z), where the seam is; with
     /// `level_coded` the texture shows which mip level each pixel read, unlit. Returns the
     /// image and the GPU milliseconds of the pass.
     pub fn draw_per_pixel(&self, variant: PerPixel, level_coded: bool) -> Result<(image::RgbaImage, f64)> {
-        let push = Self::push(&self.seam_camera(), !level_coded);
-        let pipeline = &self.per_pixel[PerPixel::ALL.iter().position(|&v| v == variant).unwrap_or(0)];
-        let set = if level_coded { &self.level_set } else { &self.grid_set };
+        let camera = self.seam_camera();
         // Background alpha 0 marks "not the sphere" for the LOD counts.
         let ms = self.target.render("per-pixel projection", [0.1, 0.1, 0.12, 0.0], |cmd| {
-            pipeline.bind(cmd, Some(set.set));
-            pipeline.push(cmd, &push);
-            let count = self.sphere.indices.len() as u32;
-            draw_indexed(&self.device, cmd, &self.sphere_positions, &self.sphere_indices, count);
+            self.pass.record_per_pixel(cmd, variant, level_coded, &camera);
             Ok(())
         })?;
         Ok((self.target.read_rgba8()?, ms))
