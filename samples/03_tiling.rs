@@ -25,32 +25,53 @@
 //!   Top row: the naive float32 image. Middle row: its error against the offset-free image,
 //!   ×8. Bottom row: the error of the fixed path, ×8 (black: none).
 //!
+//! Every panel says what it is in a caption above it (the precision picture names its rows
+//! and columns). The wallpaper and the address modes are drawn by the lesson's scene, one
+//! viewport per panel, with the captions drawn over the gaps (`parvo::scenes::labelled_panels`),
+//! so the window shows exactly the PNG; the precision picture is composed on the CPU from
+//! measured renders (differences need both images) and the window shows it as a texture.
+//!
 //! The two paths, naive and fixed, are `parvo::scenes::uv_precision` (read it with this
 //! lesson: `naive` and `fixed` are three lines each); they live in the engine because
 //! `make report` (the `report_texcoords` program) measures both paths for every k from 0 to
 //! 16 and writes `out/report/uv_precision.csv` and a plot.
 //!
+//! ## In a window
+//! `--window` shows the wallpaper; drag moves the texture in every panel at once and the wheel
+//! zooms in, down to single texels, so the seam at a join or a texel's filtered edge can be
+//! followed pixel by pixel. `+`/`-` double or halve the repeats, `f` switches nearest and
+//! linear filtering, `r` resets; `→` steps to the address modes and the precision picture
+//! (zoom into its error rows to see the float32 staircase).
+//!
 //! ## Try this
 //! - `--repeats 16` and look for the seams in the right half of the wallpaper.
+//! - `--window`, `→` to the address modes, `f` for linear filtering, and zoom into the
+//!   border of CLAMP_TO_BORDER: the black blends into the texture's edge texels.
 //! - `make report` and compare the naive error column of `out/report/uv_precision.csv` with
 //!   the predicted bound beside it.
 
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use clap::Parser;
-use glam::Mat3;
-use parvo::lesson::{self, grid, save_png, CommonArgs};
-use parvo::scenes::textured_quad::{quad, QuadRenderer};
+use glam::{Mat3, Vec2};
+use parvo::geometry::pan_zoom::PanZoom;
+use parvo::lesson::{self, grid, save_png, CommonArgs, WindowArgs};
+use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::labelled_panels::{LabelledPanels, PanelLayout};
+use parvo::scenes::textured_quad::QuadPass;
 use parvo::scenes::uv_precision::{PrecisionScene, FRACTION, PRECISION_SIZE};
-use parvo::{texture, vk, Device, Result, Sampler, SamplerDesc};
+use parvo::text::label::{captioned, labelled_grid};
+use parvo::vulkan::offscreen::Load;
+use parvo::{texture, vk, DescriptorSet, Device, Image, Result, Sampler, SamplerDesc};
 
 /// Lesson 03: tiling, address modes, and float precision far from the origin.
-#[derive(Parser, Debug)]
+#[derive(clap::Parser, Debug)]
 #[command(about = "Lesson 03: tiling, address modes and texture-coordinate precision")]
 struct Args {
     #[command(flatten)]
     common: CommonArgs,
+    #[command(flatten)]
+    window: WindowArgs,
     /// How many times the wallpaper tiles repeat in each direction.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=256))]
     repeats: u32,
@@ -88,57 +109,57 @@ fn marker_texture() -> image::RgbaImage {
     })
 }
 
-/// Draws `tex` over the whole `size`×`size` target with UVs from `uv0` to `uv1`.
-fn draw_full(
-    device: &Arc<Device>,
-    tex: &image::RgbaImage,
-    sampler: SamplerDesc,
-    uv0: [f32; 2],
-    uv1: [f32; 2],
-    size: u32,
-) -> Result<image::RgbaImage> {
-    let image = texture::upload_rgba8(device, "lesson 03 texture", tex, vk::Format::R8G8B8A8_UNORM)?;
-    let sampler = Sampler::new(device, "lesson 03 sampler", sampler)?;
-    let renderer = QuadRenderer::new(device, &image, &sampler, (size, size))?;
-    Ok(renderer.draw(&[quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1)], Mat3::IDENTITY)?.0)
-}
+/// UNORM textures and target: texel bytes are filtered and stored as they are.
+const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
-/// The seamless and the seamed wallpaper, each tiled `repeats`×`repeats` times.
-fn wallpaper(device: &Arc<Device>, repeats: u32, size: u32) -> Result<image::RgbaImage> {
-    let r = repeats as f32;
-    let sampler = SamplerDesc::LINEAR.with_address(vk::SamplerAddressMode::REPEAT);
-    let seamless = draw_full(device, &brick_tile(false), sampler, [0.0, 0.0], [r, r], size)?;
-    let seamed = draw_full(device, &brick_tile(true), sampler, [0.0, 0.0], [r, r], size)?;
-    Ok(grid(&[&seamless, &seamed], 2))
-}
-
-/// The address modes, in the order of the picture. MIRROR_CLAMP_TO_EDGE needs the
-/// `samplerMirrorClampToEdge` feature (core in Vulkan 1.2, optional); where a device lacks
-/// it, the picture has four panels.
-fn address_mode_list(device: &Device) -> Vec<vk::SamplerAddressMode> {
+/// The address modes, in the order of the picture, with their captions. MIRROR_CLAMP_TO_EDGE
+/// needs the `samplerMirrorClampToEdge` feature (core in Vulkan 1.2, optional); where a device
+/// lacks it, the picture has four panels.
+fn address_mode_list(device: &Device) -> Vec<(vk::SamplerAddressMode, &'static str)> {
     let mut modes = vec![
-        vk::SamplerAddressMode::REPEAT,
-        vk::SamplerAddressMode::MIRRORED_REPEAT,
-        vk::SamplerAddressMode::CLAMP_TO_EDGE,
-        vk::SamplerAddressMode::CLAMP_TO_BORDER,
+        (vk::SamplerAddressMode::REPEAT, "repeat"),
+        (vk::SamplerAddressMode::MIRRORED_REPEAT, "mirrored repeat"),
+        (vk::SamplerAddressMode::CLAMP_TO_EDGE, "clamp to edge"),
+        (vk::SamplerAddressMode::CLAMP_TO_BORDER, "clamp to border"),
     ];
     if device.mirror_clamp_supported {
-        modes.push(vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE);
+        modes.push((vk::SamplerAddressMode::MIRROR_CLAMP_TO_EDGE, "mirror clamp to edge"));
     }
     modes
 }
 
-/// The address modes on UVs from −1 to 2 (the texture itself sits in the middle ninth).
-fn address_modes(device: &Arc<Device>, size: u32) -> Result<image::RgbaImage> {
-    let tex = marker_texture();
-    let mut panels = Vec::new();
-    for mode in address_mode_list(device) {
-        // Black border: the texture's own white corner square stays visible against it.
-        let sampler =
-            SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST.with_address(mode) };
-        panels.push(draw_full(device, &tex, sampler, [-1.0, -1.0], [2.0, 2.0], size)?);
+/// The address modes' sampler: black border, so the texture's own white corner square stays
+/// visible against it.
+fn address_sampler(mode: vk::SamplerAddressMode, filter: Filter) -> SamplerDesc {
+    SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..filter.desc().with_address(mode) }
+}
+
+/// The wallpaper's sampler: REPEAT tiles the texture.
+fn wallpaper_sampler(filter: Filter) -> SamplerDesc {
+    filter.desc().with_address(vk::SamplerAddressMode::REPEAT)
+}
+
+/// The sampler's filter, which `f` switches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Filter {
+    Nearest,
+    Linear,
+}
+
+impl Filter {
+    fn desc(self) -> SamplerDesc {
+        match self {
+            Filter::Nearest => SamplerDesc::NEAREST,
+            Filter::Linear => SamplerDesc::LINEAR,
+        }
     }
-    Ok(grid(&panels.iter().collect::<Vec<_>>(), panels.len()))
+
+    fn other(self) -> Filter {
+        match self {
+            Filter::Nearest => Filter::Linear,
+            Filter::Linear => Filter::Nearest,
+        }
+    }
 }
 
 /// |a − b| per channel, multiplied by 8 so that an error of a few levels becomes visible.
@@ -150,8 +171,9 @@ fn amplified_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> image::Rg
     })
 }
 
-/// The precision picture: for k = 0, 10, 14, 16, the naive image, its error ×8, and the
-/// fixed path's error ×8, each a 96×96 crop (about 6×6 texels, enough to see the staircase).
+/// The precision picture: for k = 0, 10, 14, 16 (the columns), the naive image, its error ×8,
+/// and the fixed path's error ×8 (the rows), each a 96×96 crop (about 6×6 texels, enough to
+/// see the staircase). Every row has a caption band naming it, every panel its offset.
 fn precision_picture(scene: &PrecisionScene) -> Result<image::RgbaImage> {
     let shown = [0u32, 10, 14, 16];
     let truth = scene.naive(FRACTION)?;
@@ -164,25 +186,335 @@ fn precision_picture(scene: &PrecisionScene) -> Result<image::RgbaImage> {
         fixed_err.push(crop(&amplified_difference(&truth, &scene.fixed(offset)?)));
         images.push(crop(&naive));
     }
-    let panels: Vec<&image::RgbaImage> = images.iter().chain(&naive_err).chain(&fixed_err).collect();
-    Ok(grid(&panels, shown.len()))
+    let columns: Vec<String> = shown.iter().map(|k| format!("2^{k} + 0.37")).collect();
+    let rows = [
+        ("float32 UVs at the offset 2^k + 0.37", &images),
+        ("their error ×8 (against the offset-free image)", &naive_err),
+        ("offset reduced in f64 first: error ×8 (black: none)", &fixed_err),
+    ];
+    let mut labelled_rows = Vec::new();
+    for (title, panels) in rows {
+        let cells: Vec<(&image::RgbaImage, &str)> = panels.iter().zip(&columns).map(|(p, c)| (p, c.as_str())).collect();
+        labelled_rows.push(captioned(&labelled_grid(&cells, shown.len())?, &[title])?);
+    }
+    Ok(grid(&labelled_rows.iter().collect::<Vec<_>>(), 1))
+}
+
+/// The lesson's pictures, in the order `←`/`→` steps through them.
+const PICTURES: [&str; 3] = ["03_tiling_wallpaper", "03_tiling_address_modes", "03_tiling_precision"];
+
+/// The wallpaper's captions.
+const WALLPAPER_LABELS: [&str; 2] = ["seamless tile (edges match)", "seamed tile (lit from one side)"];
+
+/// Panel sizes of the wallpaper and of the address modes, in pixels.
+const WALLPAPER_PANEL: u32 = 384;
+const ADDRESS_PANEL: u32 = 192;
+
+/// The address modes are drawn on UVs from −1 to 2: the texture itself sits in the middle ninth.
+const ADDRESS_UVS: ([f32; 2], [f32; 2]) = ([-1.0, -1.0], [2.0, 2.0]);
+
+/// Behind the panels (the quads cover them whole, so it shows nowhere in the pictures).
+const BACKGROUND: [f32; 4] = [0.25, 0.25, 0.25, 1.0];
+
+/// The window's keys (`--help` lists them too).
+const CONTROLS: &[(&str, &str)] = &[
+    ("+/-", "twice or half as many wallpaper repeats (1 to 256)"),
+    ("f", "nearest / linear filtering"),
+    ("r", "back to the picture's own setting and view"),
+    ("drag", "move the texture (every panel)"),
+    ("wheel", "zoom in, down to single texels"),
+];
+
+/// The UV matrix that maps (u, v) from 0 to 1 across a panel onto `uv0`..`uv1`.
+fn uv_range(uv0: [f32; 2], uv1: [f32; 2]) -> Mat3 {
+    Mat3::from_translation(Vec2::from(uv0)) * Mat3::from_scale(Vec2::from(uv1) - Vec2::from(uv0))
+}
+
+/// The lesson as one scene: the wallpaper and the address modes drawn panel by panel, the
+/// precision picture shown as a texture; the repeats, the filter and a pan/zoom view shared by
+/// every panel of the picture.
+struct TilingScene {
+    quad: QuadPass,
+    panels: [LabelledPanels; 2],
+    /// The seamless and the seamed tile, and the address modes' marker texture.
+    tiles: [Arc<Image>; 2],
+    marker: Arc<Image>,
+    modes: Vec<vk::SamplerAddressMode>,
+    /// One set per panel of the current picture (made when a setting changes, never per frame).
+    sets: Vec<DescriptorSet>,
+    /// The precision picture, composed once on the CPU, and its set.
+    precision: image::RgbaImage,
+    precision_set: DescriptorSet,
+    picture: usize,
+    start_repeats: u32,
+    repeats: u32,
+    filter: Filter,
+    view: PanZoom,
+    size: (u32, u32),
+    device: Arc<Device>,
+}
+
+impl TilingScene {
+    fn new(device: &Arc<Device>, repeats: u32) -> Result<Self> {
+        let upload = |name, img: &image::RgbaImage| texture::upload_rgba8(device, name, img, FORMAT);
+        let tiles = [upload("seamless tile", &brick_tile(false))?, upload("seamed tile", &brick_tile(true))?];
+        let marker = upload("marker texture", &marker_texture())?;
+        let modes = address_mode_list(device);
+        let target = TargetDesc { format: FORMAT, depth: false };
+        let mode_labels: Vec<&str> = modes.iter().map(|m| m.1).collect();
+        let panels = [
+            LabelledPanels::new(device, &WALLPAPER_LABELS, 2, target)?,
+            LabelledPanels::new(device, &mode_labels, mode_labels.len(), target)?,
+        ];
+        let precision = precision_picture(&PrecisionScene::new(device, PRECISION_SIZE)?)?;
+        // Outside the picture (a window larger than it) the border's black shows.
+        let border = SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST }
+            .with_address(vk::SamplerAddressMode::CLAMP_TO_BORDER);
+        let precision_image = upload("precision picture", &precision)?;
+        let border = Sampler::new(device, "precision picture", border)?;
+        let precision_set = QuadPass::descriptor_set(device, &precision_image, &border)?;
+        let quad = QuadPass::new(device, FORMAT, &precision_image, &border)?;
+        let mut scene = TilingScene {
+            quad,
+            panels,
+            tiles,
+            marker,
+            modes: modes.iter().map(|m| m.0).collect(),
+            sets: Vec::new(),
+            precision,
+            precision_set,
+            picture: 0,
+            start_repeats: repeats,
+            repeats,
+            filter: Filter::Linear,
+            view: PanZoom::new(1.0, [0.0, 0.0, 1.0, 1.0]),
+            size: (1, 1),
+            device: device.clone(),
+        };
+        scene.show_picture(0)?;
+        Ok(scene)
+    }
+
+    /// The filter picture `index` is drawn with: bilinear wallpaper, nearest address modes
+    /// (so every texel the mode picks is seen as it is).
+    fn own_filter(index: usize) -> Filter {
+        if index == 0 {
+            Filter::Linear
+        } else {
+            Filter::Nearest
+        }
+    }
+
+    /// The size of picture `index` as the lesson writes it.
+    fn picture_size(&self, index: usize) -> Result<(u32, u32)> {
+        Ok(match index {
+            0 => PanelLayout::around(&WALLPAPER_LABELS, 2, (WALLPAPER_PANEL, WALLPAPER_PANEL))?.size(),
+            1 => {
+                let n = self.modes.len();
+                PanelLayout::around(&vec!["mode"; n], n, (ADDRESS_PANEL, ADDRESS_PANEL))?.size()
+            }
+            _ => self.precision.dimensions(),
+        })
+    }
+
+    /// The descriptor sets of the current picture and filter.
+    fn rebuild(&mut self) -> Result<()> {
+        let sampler = |desc| Sampler::new(&self.device, "lesson 03 sampler", desc);
+        self.sets = match self.picture {
+            0 => {
+                let s = sampler(wallpaper_sampler(self.filter))?;
+                self.tiles.iter().map(|t| QuadPass::descriptor_set(&self.device, t, &s)).collect::<Result<_>>()?
+            }
+            1 => self
+                .modes
+                .iter()
+                .map(|&m| {
+                    QuadPass::descriptor_set(&self.device, &self.marker, &sampler(address_sampler(m, self.filter))?)
+                })
+                .collect::<Result<_>>()?,
+            _ => Vec::new(),
+        };
+        self.fit_view();
+        Ok(())
+    }
+
+    /// Points the pan/zoom view at panel 0 of the picture (the other panels follow it), or
+    /// at the precision picture, drawn one texel per pixel from the top left.
+    fn fit_view(&mut self) {
+        let (rect, texels) = match self.picture {
+            0 | 1 => {
+                let r = self.panels[self.picture].layout().rect(0);
+                let rect = [r.offset.x, r.offset.y, r.extent.width as i32, r.extent.height as i32].map(f64::from);
+                let texels = if self.picture == 0 { 64.0 * f64::from(self.repeats) } else { 3.0 * 32.0 };
+                (rect, texels)
+            }
+            _ => {
+                let (w, h) = self.precision.dimensions();
+                ([0.0, 0.0, f64::from(w), f64::from(h)], f64::from(w))
+            }
+        };
+        self.view.set_view(rect, texels);
+    }
+
+    /// The UV matrix of panel `index`: the view first (on the panel's 0…1), then the panel's range.
+    fn panel_matrix(&self) -> Mat3 {
+        let range = if self.picture == 0 {
+            let r = self.repeats as f32;
+            uv_range([0.0, 0.0], [r, r])
+        } else {
+            uv_range(ADDRESS_UVS.0, ADDRESS_UVS.1)
+        };
+        range * self.view.matrix()
+    }
+}
+
+impl Scene for TilingScene {
+    fn name(&self) -> &str {
+        "03_tiling"
+    }
+
+    fn status(&self) -> String {
+        let zoom = format!("zoom {:.1}×", self.view.zoom);
+        let filter = format!("{:?}", self.filter).to_lowercase();
+        match self.picture {
+            0 => format!("wallpaper: seamless | seamed tile, {r}×{r} repeats, {filter}, {zoom}", r = self.repeats),
+            1 => format!("address modes on UVs from -1 to 2, {filter}, {zoom}"),
+            _ => format!("precision: float32 UVs at 2^k + 0.37 and their errors ×8 (composed on the CPU), {zoom}"),
+        }
+    }
+
+    fn controls(&self) -> &'static [(&'static str, &'static str)] {
+        CONTROLS
+    }
+
+    fn key(&mut self, key: Key) -> Result<bool> {
+        match key {
+            // The repeats belong to the wallpaper: these keys switch to it.
+            Key::Plus | Key::Minus if self.picture != 0 => {
+                self.show_picture(0)?;
+                return self.key(key);
+            }
+            Key::Plus if self.repeats < 256 => self.repeats *= 2,
+            Key::Minus if self.repeats > 1 => self.repeats /= 2,
+            Key::Char('f') if self.picture < 2 => self.filter = self.filter.other(),
+            Key::Char('r') => {
+                let picture = self.picture;
+                self.show_picture(picture)?;
+                return Ok(true);
+            }
+            _ => return Ok(false),
+        }
+        self.rebuild()?;
+        Ok(true)
+    }
+
+    fn pointer(&mut self, input: Pointer) -> bool {
+        // Every panel shows the same texture region as panel 0: a wheel over another panel
+        // zooms about the same point of panel 0, which the view maps.
+        let input = match (input, self.picture) {
+            (Pointer::Wheel { lines, x, y }, 0 | 1) => {
+                let layout = self.panels[self.picture].layout();
+                let first = layout.rect(0).offset;
+                let under = (0..layout.len()).map(|i| layout.rect(i)).find(|r| {
+                    let (x0, y0) = (r.offset.x as f32, r.offset.y as f32);
+                    (x0..x0 + r.extent.width as f32).contains(&x) && (y0..y0 + r.extent.height as f32).contains(&y)
+                });
+                let (dx, dy) = under.map_or((0, 0), |r| (r.offset.x - first.x, r.offset.y - first.y));
+                Pointer::Wheel { lines, x: x - dx as f32, y: y - dy as f32 }
+            }
+            (other, _) => other,
+        };
+        self.view.pointer(input)
+    }
+
+    fn pictures(&self) -> &'static [&'static str] {
+        &PICTURES
+    }
+
+    fn show_picture(&mut self, index: usize) -> Result<()> {
+        self.picture = index.min(PICTURES.len() - 1);
+        self.repeats = self.start_repeats;
+        self.filter = Self::own_filter(self.picture);
+        self.view.reset();
+        self.rebuild()
+    }
+
+    fn picture(&self) -> Option<usize> {
+        let own = self.repeats == self.start_repeats
+            && self.filter == Self::own_filter(self.picture)
+            && self.view.is_identity();
+        own.then_some(self.picture)
+    }
+
+    fn target(&self) -> TargetDesc {
+        TargetDesc { format: FORMAT, depth: false }
+    }
+
+    fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        self.size = (width, height);
+        for panels in &mut self.panels {
+            panels.resize(width, height)?;
+        }
+        self.fit_view();
+        Ok(())
+    }
+
+    fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
+        let (picture, quad) = (self.picture, &self.quad);
+        if picture == 2 {
+            // One texel per pixel from the top left: the view's 0…1 spans the picture, which
+            // spans (picture size / target size) of the quad's 0…1.
+            let (w, h) = frame.target.size();
+            let (pw, ph) = self.precision.dimensions();
+            let m = self.view.matrix() * Mat3::from_scale(Vec2::new(w as f32 / pw as f32, h as f32 / ph as f32));
+            let set = &self.precision_set;
+            return frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
+                quad.draw(cmd, set, m);
+                Ok(())
+            });
+        }
+        let (panels, sets, m) = (&self.panels[picture], &self.sets, self.panel_matrix());
+        frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
+            for (i, set) in sets.iter().enumerate() {
+                panels.viewport(cmd, i);
+                quad.draw(cmd, set, m);
+            }
+            panels.draw_frame(cmd);
+            Ok(())
+        })
+    }
+}
+
+/// Picture `index` as the lesson writes it: the wallpaper and the address modes drawn by the
+/// scene the window shows, the precision picture as composed.
+fn render_picture(device: &Arc<Device>, scene: &mut TilingScene, index: usize) -> Result<image::RgbaImage> {
+    scene.show_picture(index)?;
+    if index == 2 {
+        return Ok(scene.precision.clone());
+    }
+    let size = scene.picture_size(index)?;
+    render_headless(device, scene, size, 0.0)
 }
 
 fn run(args: Args) -> Result<()> {
     let device = args.common.open_device()?;
-    let out = &args.common.out;
-    save_png(&out.join("03_tiling_wallpaper.png"), &wallpaper(&device, args.repeats, 384)?)?;
-    save_png(&out.join("03_tiling_address_modes.png"), &address_modes(&device, 192)?)?;
-
-    let scene = PrecisionScene::new(&device, PRECISION_SIZE)?;
-    save_png(&out.join("03_tiling_precision.png"), &precision_picture(&scene)?)?;
-
+    let mut scene = TilingScene::new(&device, args.repeats)?;
+    for (index, name) in PICTURES.iter().enumerate() {
+        let picture = render_picture(&device, &mut scene, index)?;
+        save_png(&args.common.out.join(format!("{name}.png")), &picture)?;
+    }
+    drop(scene);
     lesson::finish(&device)
 }
 
 fn main() -> ExitCode {
-    let args = Args::parse();
-    lesson::main(|| run(args))
+    let args: Args = lesson::parse(CONTROLS);
+    let size = match PanelLayout::around(&WALLPAPER_LABELS, 2, (WALLPAPER_PANEL, WALLPAPER_PANEL)) {
+        Ok(layout) => layout.size(),
+        Err(e) => return lesson::main(|| Err(e)),
+    };
+    let (window, common, repeats) = (args.window.clone(), args.common.clone(), args.repeats);
+    lesson::run(window, common, size, |device| TilingScene::new(device, repeats), || run(args))
 }
 
 #[cfg(test)]
@@ -191,6 +523,7 @@ mod tests {
 
     use super::*;
     use parvo::measure::screenshot::{assert_clean, check_screenshot, lavapipe, Thresholds};
+    use parvo::scenes::textured_quad::{quad, QuadRenderer};
     use parvo::scenes::uv_precision::{precision_table, predicted_bound};
     use parvo::{vk, SamplerDesc};
 
@@ -199,13 +532,30 @@ mod tests {
     /// (mean > 0.1). The percentile bound catches a single wrong panel corner.
     const T: Thresholds = Thresholds { mean: 0.01, percentile: Some((0.999, 0.3)) };
 
+    /// Draws `tex` over the whole `size`×`size` target with UVs from `uv0` to `uv1` (the tests'
+    /// exact checks of the tiles and modes, one image each).
+    fn draw_full(
+        device: &Arc<Device>,
+        tex: &image::RgbaImage,
+        sampler: SamplerDesc,
+        uv0: [f32; 2],
+        uv1: [f32; 2],
+        size: u32,
+    ) -> Result<image::RgbaImage> {
+        let image = texture::upload_rgba8(device, "lesson 03 texture", tex, FORMAT)?;
+        let sampler = Sampler::new(device, "lesson 03 sampler", sampler)?;
+        let renderer = QuadRenderer::new(device, &image, &sampler, (size, size))?;
+        Ok(renderer.draw(&[quad(-1.0, -1.0, 1.0, 1.0, uv0, uv1)], Mat3::IDENTITY)?.0)
+    }
+
+    /// The lesson's three pictures at its own sizes, captions included.
     #[test]
     fn screenshots() {
         let device = lavapipe();
-        check_screenshot("03_tiling_wallpaper", &wallpaper(&device, 4, 256).unwrap(), T);
-        check_screenshot("03_tiling_address_modes", &address_modes(&device, 96).unwrap(), T);
-        let scene = PrecisionScene::new(&device, PRECISION_SIZE).unwrap();
-        check_screenshot("03_tiling_precision", &precision_picture(&scene).unwrap(), T);
+        let mut scene = TilingScene::new(&device, 4).unwrap();
+        for (index, name) in PICTURES.iter().enumerate() {
+            check_screenshot(name, &render_picture(&device, &mut scene, index).unwrap(), T);
+        }
         assert_clean(&device);
     }
 

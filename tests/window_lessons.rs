@@ -417,3 +417,18 @@ fn lesson02_window_follows_keys_and_pictures() {
     press(&x, &mut w, "Right", "per-pixel spherical UVs", "02-right", &seam);
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson03_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    let mut w = window_matches_headless(&x, "03_tiling", &[], "03_tiling_wallpaper.png", "wallpaper");
+    let out = scratch("03-8");
+    headless("03_tiling", &["--repeats", "8"], &out);
+    let (eight, modes) = (png(&out, "03_tiling_wallpaper.png"), png(&out, "03_tiling_address_modes.png"));
+    press(&x, &mut w, "plus", "wallpaper: seamless | seamed tile, 8×8 repeats", "03-plus", &eight);
+    // → shows the address modes (from the wallpaper, whose repeats it resets): a window of
+    // their picture's size shows their PNG.
+    x.resize(w.window, modes.width(), modes.height());
+    press(&x, &mut w, "Right", "address modes", "03-right", &modes);
+    close_and_check(&x, w);
+}
