@@ -79,17 +79,11 @@ const EXCLUDED: &[(&str, &str)] = &[
         "no reference by design: lesson 01 compares this 1:1 copy with its input texture byte for byte itself \
          and prints whether it is bit-exact",
     ),
-    ("03_tiling_wallpaper", LESSON_03_SIZES),
-    ("03_tiling_address_modes", LESSON_03_SIZES),
     (
         "task6_earth_normal_map",
         "not a rendering: the normal map Task #6 computes on the CPU from the height map, the same on every device",
     ),
 ];
-
-/// Why two of lesson 03's pictures are excluded (not a property of the GPU).
-const LESSON_03_SIZES: &str = "not reproducible from the lesson's options: lesson 03 draws it at a fixed size \
-    (384 and 192 pixels) and its test at another (256 and 96); a size option in the lesson would make it comparable";
 
 /// Why the hardware-anisotropy pictures are excluded.
 const HW_ANISO: &str = "hardware anisotropic filtering is implementation-defined (the Vulkan spec leaves the \
