@@ -105,7 +105,7 @@ new-crate:
 # Every lesson that opens a window: 600 frames at 800x600 on a virtual X server, validation
 # off (the layer's checks would be timed too), printing CPU and GPU ms per frame, frames per
 # second and the Vulkan objects and allocations made after the first frame (docs/window.md).
-WINDOW_LESSONS := 01_texture_quad 02_projected_uvs 03_tiling 05_magnification 06_mipmaps 07_trilinear_anisotropic task6_earth task7_mesh_obj
+WINDOW_LESSONS := 01_texture_quad 02_projected_uvs 03_tiling 04_texture_dimensions 05_magnification 06_mipmaps 07_trilinear_anisotropic task6_earth task7_mesh_obj
 window-timing: build
 	@set -e; for l in $(WINDOW_LESSONS); do \
 	  PARVO_VALIDATION=0 xvfb-run -a -s "-screen 0 1280x1024x24" \

@@ -432,3 +432,24 @@ fn lesson03_window_follows_keys_and_pictures() {
     press(&x, &mut w, "Right", "address modes", "03-right", &modes);
     close_and_check(&x, w);
 }
+
+#[test]
+fn lesson04_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    // A small volume and few samples: the X-ray costs size² × steps trilinear samples a frame.
+    let args = ["--volume", "64", "--size", "96", "--steps", "64"];
+    let mut w = window_matches_headless(&x, "04_texture_dimensions", &args, "04_texture_dimensions_xray.png", "X-ray");
+    let out = scratch("04-keys");
+    headless("04_texture_dimensions", &["--volume", "64", "--size", "96", "--steps", "128"], &out);
+    let (xray, slices) = (png(&out, "04_texture_dimensions_xray.png"), png(&out, "04_texture_dimensions_slices.png"));
+    press(&x, &mut w, "plus", "X-ray at 0°, tilted 0°, 128 samples per ray", "04-plus", &xray);
+    // → shows the slices: a window of their picture's size shows their PNG; ↑ moves the cut.
+    x.resize(w.window, slices.width(), slices.height());
+    press(&x, &mut w, "Right", "slices axial | coronal | sagittal at 0.500", "04-right", &slices);
+    let moved = scratch("04-up");
+    headless("04_texture_dimensions", &["--volume", "64", "--size", "96", "--slice", "0.53125"], &moved);
+    let up = png(&moved, "04_texture_dimensions_slices.png");
+    assert!(flip_mean(&up, &slices) > 5.0 * SAME_PICTURE, "moving the cut changes the slices");
+    press(&x, &mut w, "Up", "slices axial | coronal | sagittal at 0.531", "04-up", &up);
+    close_and_check(&x, w);
+}
