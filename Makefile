@@ -105,6 +105,7 @@ new-crate:
 # Every lesson that opens a window: 600 frames at 800x600 on a virtual X server, validation
 # off (the layer's checks would be timed too), printing CPU and GPU ms per frame, frames per
 # second and the Vulkan objects and allocations made after the first frame (docs/window.md).
+# Lesson 04's X-ray takes most of the time: about a second per frame at 800x600 on lavapipe.
 WINDOW_LESSONS := 01_texture_quad 02_projected_uvs 03_tiling 04_texture_dimensions 05_magnification 06_mipmaps 07_trilinear_anisotropic task6_earth task7_mesh_obj
 window-timing: build
 	@set -e; for l in $(WINDOW_LESSONS); do \
