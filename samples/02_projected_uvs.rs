@@ -175,6 +175,7 @@ impl ProjectedUvScene {
     fn picture_orbit(&self) -> Orbit {
         let eye = self.picture_eye().0.as_dvec3();
         let d = eye.length();
+        // From just outside the unit sphere (the near plane is 0.1) to where it is a small disc.
         Orbit::new(eye.x.atan2(eye.z).to_degrees(), (eye.y / d).asin().to_degrees(), d, (1.5, 8.0))
     }
 

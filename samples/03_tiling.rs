@@ -250,7 +250,6 @@ struct TilingScene {
     repeats: u32,
     filter: Filter,
     view: PanZoom,
-    size: (u32, u32),
     device: Arc<Device>,
 }
 
@@ -288,7 +287,6 @@ impl TilingScene {
             repeats,
             filter: Filter::Linear,
             view: PanZoom::new(1.0, [0.0, 0.0, 1.0, 1.0]),
-            size: (1, 1),
             device: device.clone(),
         };
         scene.show_picture(0)?;
@@ -356,7 +354,8 @@ impl TilingScene {
         self.view.set_view(rect, texels);
     }
 
-    /// The UV matrix of panel `index`: the view first (on the panel's 0…1), then the panel's range.
+    /// The UV matrix of every panel: the view first (on the panel's 0…1), then the picture's
+    /// UV range (0 to the repeats, or −1 to 2).
     fn panel_matrix(&self) -> Mat3 {
         let range = if self.picture == 0 {
             let r = self.repeats as f32;
@@ -451,7 +450,6 @@ impl Scene for TilingScene {
     }
 
     fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        self.size = (width, height);
         for panels in &mut self.panels {
             panels.resize(width, height)?;
         }

@@ -283,7 +283,8 @@ struct VolumeScene {
     device: Arc<Device>,
 }
 
-/// The orbit of an X-ray view (distance 1 is zoom 1).
+/// The orbit of an X-ray view (distance 1 is zoom 1): zoom from 4× (a ventricle fills the
+/// view) down to 0.67× (the whole cube with a margin).
 fn orbit_of(view: &XrayView) -> Orbit {
     Orbit::new(f64::from(view.angle_deg), f64::from(view.pitch_deg), 1.0 / f64::from(view.zoom), (0.25, 1.5))
 }
@@ -394,6 +395,15 @@ impl Scene for VolumeScene {
 
     fn key(&mut self, key: Key) -> Result<bool> {
         match key {
+            // The samples belong to the X-ray, the cut to the slices: these keys switch to them.
+            Key::Plus | Key::Minus if self.picture != 0 => {
+                self.show_picture(0)?;
+                return self.key(key);
+            }
+            Key::Up | Key::Down if self.picture != 1 => {
+                self.show_picture(1)?;
+                return self.key(key);
+            }
             Key::Plus if self.view.steps < 4096 => self.view.steps *= 2,
             Key::Minus if self.view.steps > 1 => self.view.steps /= 2,
             Key::Up => self.slice_at = (self.slice_at + 1.0 / 32.0).min(1.0),

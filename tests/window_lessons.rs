@@ -8,6 +8,8 @@
 //!   matches the headless picture of the new setting; a resize storm recreates the swapchain
 //!   without a validation message and the last capture has the new size; closing the window
 //!   exits 0;
+//! * 02, 03 and 04 (labelled multi-panel pictures): a key and `→` change the setting and the
+//!   picture, and the capture, captions included, matches the headless PNG of the new one;
 //! * 06 and Task #6 for 1,000 frames with synchronization validation: no message, no Vulkan
 //!   object or allocation made after the first frame, resident memory after frame 1,000
 //!   within 5 MB of frame 100.
