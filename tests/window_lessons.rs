@@ -10,6 +10,8 @@
 //!   exits 0;
 //! * 08, 09 and 10 (labelled multi-panel pictures): a key that shows one panel alone, in a
 //!   window of one cell's size, matches that cell of the headless picture;
+//! * 02, 03 and 04 (labelled multi-panel pictures): a key and `→` change the setting and the
+//!   picture, and the capture, captions included, matches the headless PNG of the new one;
 //! * 06 and Task #6 for 1,000 frames with synchronization validation: no message, no Vulkan
 //!   object or allocation made after the first frame, resident memory after frame 1,000
 //!   within 5 MB of frame 100.
@@ -484,5 +486,65 @@ fn lesson10_window_toggles_the_map_the_light_and_the_view() {
     // → goes to the second picture, the height field and the normal map.
     x.resize(w.window, maps.width(), maps.height());
     press(&x, &mut w, "Right", "height field and normal map", "10-right", &maps);
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson02_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    // From behind (--yaw 180), where the seam of the wrapped projections is.
+    let args = ["--size", "96", "--yaw", "180"];
+    let mut w = window_matches_headless(&x, "02_projected_uvs", &args, "02_projected_uvs.png", "CPU projections");
+    let out = scratch("02-keys");
+    headless("02_projected_uvs", &args, &out);
+    let split = png(&out, "02_projected_uvs.png");
+    // The same pictures without the CPU seam split (the seam picture does not depend on it).
+    let unsplit_out = scratch("02-unsplit");
+    headless("02_projected_uvs", &["--size", "96", "--yaw", "180", "--no-seam-split"], &unsplit_out);
+    let (unsplit, seam) = (png(&unsplit_out, "02_projected_uvs.png"), png(&unsplit_out, "02_projected_uvs_seam.png"));
+    // The smeared column is one triangle wide in two of the three panels: measured FLIP 0.018
+    // at 96-pixel panels, nine times SAME_PICTURE, so a window that ignored the key would fail.
+    let smear = flip_mean(&split, &unsplit);
+    assert!(smear > 5.0 * SAME_PICTURE, "the unsplit seam must show from behind: FLIP {smear}");
+    press(&x, &mut w, "d", "CPU projections planar | cylindrical | spherical, seam split off", "02-d", &unsplit);
+    // → shows the seam picture (its own split): a window of its size shows its PNG.
+    x.resize(w.window, seam.width(), seam.height());
+    press(&x, &mut w, "Right", "per-pixel spherical UVs", "02-right", &seam);
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson03_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    let mut w = window_matches_headless(&x, "03_tiling", &[], "03_tiling_wallpaper.png", "wallpaper");
+    let out = scratch("03-8");
+    headless("03_tiling", &["--repeats", "8"], &out);
+    let (eight, modes) = (png(&out, "03_tiling_wallpaper.png"), png(&out, "03_tiling_address_modes.png"));
+    press(&x, &mut w, "plus", "wallpaper: seamless | seamed tile, 8×8 repeats", "03-plus", &eight);
+    // → shows the address modes (from the wallpaper, whose repeats it resets): a window of
+    // their picture's size shows their PNG.
+    x.resize(w.window, modes.width(), modes.height());
+    press(&x, &mut w, "Right", "address modes", "03-right", &modes);
+    close_and_check(&x, w);
+}
+
+#[test]
+fn lesson04_window_follows_keys_and_pictures() {
+    let x = Xvfb::start();
+    // A small volume and few samples: the X-ray costs size² × steps trilinear samples a frame.
+    let args = ["--volume", "64", "--size", "96", "--steps", "64"];
+    let mut w = window_matches_headless(&x, "04_texture_dimensions", &args, "04_texture_dimensions_xray.png", "X-ray");
+    let out = scratch("04-keys");
+    headless("04_texture_dimensions", &["--volume", "64", "--size", "96", "--steps", "128"], &out);
+    let (xray, slices) = (png(&out, "04_texture_dimensions_xray.png"), png(&out, "04_texture_dimensions_slices.png"));
+    press(&x, &mut w, "plus", "X-ray at 0°, tilted 0°, 128 samples per ray", "04-plus", &xray);
+    // → shows the slices: a window of their picture's size shows their PNG; ↑ moves the cut.
+    x.resize(w.window, slices.width(), slices.height());
+    press(&x, &mut w, "Right", "slices axial | coronal | sagittal at 0.500", "04-right", &slices);
+    let moved = scratch("04-up");
+    headless("04_texture_dimensions", &["--volume", "64", "--size", "96", "--slice", "0.53125"], &moved);
+    let up = png(&moved, "04_texture_dimensions_slices.png");
+    assert!(flip_mean(&up, &slices) > 5.0 * SAME_PICTURE, "moving the cut changes the slices");
+    press(&x, &mut w, "Up", "slices axial | coronal | sagittal at 0.531", "04-up", &up);
     close_and_check(&x, w);
 }

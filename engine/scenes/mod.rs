@@ -3,10 +3,12 @@
 //! the projected-UV icosphere (lesson 02), the UV precision experiment (lesson 03), the
 //! magnifier with its bicubic filters (lesson 08), the tilted ground plane (lessons 06 and
 //! 07), one sphere draw (Task #6), the textured quad (lessons 01 and 03), and the labelled
-//! panel grid the multi-panel lessons (08 to 10) draw their pictures in.
+//! multi-panel pictures: the panel grid (lessons 08 to 10) and the labelled panels' frame
+//! (lessons 02 to 04).
 
 pub mod affine;
 pub mod earth;
+pub mod labelled_panels;
 pub mod magnifier;
 pub mod magnify_pass;
 pub mod panel_grid;
