@@ -77,6 +77,8 @@ test: deps lint
 	$(CARGO) build --release --examples
 	$(CARGO) test --release --workspace
 	$(CARGO) test --no-default-features --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
+	@# --locked: fuzz/Cargo.lock must be current. After a dependency change in parvo, refresh it
+	@# with `cp Cargo.lock fuzz/Cargo.lock && cargo build --manifest-path fuzz/Cargo.toml`.
 	CARGO_TARGET_DIR="$(TARGET_DIR)" $(CARGO) build --locked --manifest-path fuzz/Cargo.toml
 	$(RUN) gpu_check -- --device lavapipe --out "$(TARGET_DIR)/tmp/gpu-check-lavapipe"
 
