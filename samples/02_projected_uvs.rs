@@ -36,7 +36,7 @@
 //!   naive, `textureGrad`, Tarini; below, the same with each mip level in its own colour.
 //!
 //! Both pictures are drawn by one scene (below), panel by panel into viewports of one pass,
-//! with the caption bands drawn over the gaps (`parvo::scenes::labelled_panels`): the window
+//! over a backdrop of gaps and caption bands (`parvo::scenes::panel_grid`): the window
 //! shows exactly the PNG. The seam counts the lesson prints are measured on separate,
 //! unlabelled images of the per-pixel views.
 //!
@@ -62,9 +62,9 @@ use parvo::geometry::camera::Camera;
 use parvo::geometry::orbit::Orbit;
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
-use parvo::scenes::labelled_panels::{LabelledPanels, PanelLayout};
+use parvo::scenes::panel_grid::PanelGrid;
 use parvo::scenes::projection::{self, level_of, PerPixel, ProjectionPass, ProjectionScene, PROJECTION_FORMAT};
-use parvo::vulkan::offscreen::Load;
+use parvo::text::label::GridLayout;
 use parvo::{Device, Result};
 
 /// Lesson 02: projected texture coordinates on the CPU and per pixel.
@@ -116,11 +116,16 @@ fn labels(index: usize) -> (&'static [&'static str], usize) {
 /// The size of picture `index` with square panels of `panel` pixels.
 fn picture_size(index: usize, panel: u32) -> Result<(u32, u32)> {
     let (labels, columns) = labels(index);
-    Ok(PanelLayout::around(labels, columns, (panel, panel))?.size())
+    Ok(GridLayout::new(labels.len(), columns, (panel, panel))?.size())
 }
 
-/// Behind the panels: the sphere's background (the gaps and captions are drawn over it).
-const BACKGROUND: [f32; 4] = [0.1, 0.1, 0.12, 1.0];
+/// Behind the spheres, in every panel's place of the picture's backdrop: a dark blue-grey.
+fn sky(width: u32, height: u32) -> image::RgbaImage {
+    image::RgbaImage::from_pixel(width, height, image::Rgba([26, 26, 31, 255]))
+}
+
+/// The scene's target: the projection pass's format, with depth (the spheres are 3D).
+const TARGET: TargetDesc = TargetDesc { format: PROJECTION_FORMAT, depth: true };
 
 /// The window's keys (`--help` lists them too).
 const CONTROLS: &[(&str, &str)] = &[
@@ -134,8 +139,10 @@ const CONTROLS: &[(&str, &str)] = &[
 /// or one the student has orbited). Both pictures are grids of panels drawn in one pass.
 struct ProjectedUvScene {
     pass: ProjectionPass,
-    panels: [LabelledPanels; 2],
+    grid: PanelGrid,
     picture: usize,
+    /// The target's size, which the grid's panels fill.
+    size: (u32, u32),
     split: bool,
     start_split: bool,
     /// `--yaw` in degrees: where the projections picture's camera stands.
@@ -146,14 +153,16 @@ struct ProjectedUvScene {
 
 impl ProjectedUvScene {
     fn new(device: &Arc<Device>, split: bool, yaw: f32) -> Result<Self> {
-        let target = TargetDesc { format: PROJECTION_FORMAT, depth: true };
-        let make = |index| {
-            let (labels, columns) = labels(index);
-            LabelledPanels::new(device, labels, columns, target)
-        };
-        let panels = [make(0)?, make(1)?];
+        let grid = PanelGrid::new(device, TARGET, sky)?;
         let pass = ProjectionPass::new(device)?;
-        Ok(ProjectedUvScene { pass, panels, picture: 0, split, start_split: split, yaw, orbit: None })
+        Ok(ProjectedUvScene { pass, grid, picture: 0, size: (1, 1), split, start_split: split, yaw, orbit: None })
+    }
+
+    /// Lays the current picture's panels out for the target's size.
+    fn arrange(&mut self) -> Result<()> {
+        let (labels, columns) = labels(self.picture);
+        self.grid.arrange(labels, columns, self.size)?;
+        Ok(())
     }
 
     /// The picture's own camera position and up direction.
@@ -230,7 +239,7 @@ impl Scene for ProjectedUvScene {
         self.picture = index.min(PICTURES.len() - 1);
         self.split = self.start_split;
         self.orbit = None;
-        Ok(())
+        self.arrange()
     }
 
     fn picture(&self) -> Option<usize> {
@@ -240,31 +249,24 @@ impl Scene for ProjectedUvScene {
     }
 
     fn target(&self) -> TargetDesc {
-        TargetDesc { format: PROJECTION_FORMAT, depth: true }
+        TARGET
     }
 
     fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        for panels in &mut self.panels {
-            panels.resize(width, height)?;
-        }
-        Ok(())
+        self.size = (width, height);
+        self.arrange()
     }
 
     fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
-        let panels = &self.panels[self.picture];
-        let (w, h) = panels.layout().panel();
+        let (w, h) = self.grid.layout().map_or((1, 1), |l| l.panel);
         let camera = self.camera(w as f32 / h as f32);
         let (pass, picture, split) = (&self.pass, self.picture, self.split);
-        frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
-            for i in 0..panels.layout().len() {
-                panels.viewport(cmd, i);
-                if picture == 0 {
-                    pass.record_cpu(cmd, i, split, &camera);
-                } else {
-                    pass.record_per_pixel(cmd, PerPixel::ALL[i % 3], i >= 3, &camera);
-                }
+        self.grid.record(frame.cmd, frame.target, |cmd, i| {
+            if picture == 0 {
+                pass.record_cpu(cmd, i, split, &camera);
+            } else {
+                pass.record_per_pixel(cmd, PerPixel::ALL[i % 3], i >= 3, &camera);
             }
-            panels.draw_frame(cmd);
             Ok(())
         })
     }

@@ -27,7 +27,7 @@
 //!
 //! Every panel says what it is in a caption above it (the precision picture names its rows
 //! and columns). The wallpaper and the address modes are drawn by the lesson's scene, one
-//! viewport per panel, with the captions drawn over the gaps (`parvo::scenes::labelled_panels`),
+//! viewport per panel, over a backdrop of gaps and captions (`parvo::scenes::panel_grid`),
 //! so the window shows exactly the PNG; the precision picture is composed on the CPU from
 //! measured renders (differences need both images) and the window shows it as a texture.
 //!
@@ -57,9 +57,10 @@ use glam::{Mat3, Vec2};
 use parvo::geometry::pan_zoom::PanZoom;
 use parvo::lesson::{self, grid, save_png, CommonArgs, WindowArgs};
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
-use parvo::scenes::labelled_panels::{LabelledPanels, PanelLayout};
+use parvo::scenes::panel_grid::{plain_background, PanelGrid};
 use parvo::scenes::textured_quad::QuadPass;
 use parvo::scenes::uv_precision::{PrecisionScene, FRACTION, PRECISION_SIZE};
+use parvo::text::label::GridLayout;
 use parvo::text::label::{captioned, labelled_grid};
 use parvo::vulkan::offscreen::Load;
 use parvo::{texture, vk, DescriptorSet, Device, Image, Result, Sampler, SamplerDesc};
@@ -111,6 +112,9 @@ fn marker_texture() -> image::RgbaImage {
 
 /// UNORM textures and target: texel bytes are filtered and stored as they are.
 const FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+/// The scene's target: no depth (flat quads).
+const TARGET: TargetDesc = TargetDesc { format: FORMAT, depth: false };
 
 /// The address modes, in the order of the picture, with their captions. MIRROR_CLAMP_TO_EDGE
 /// needs the `samplerMirrorClampToEdge` feature (core in Vulkan 1.2, optional); where a device
@@ -235,7 +239,11 @@ fn uv_range(uv0: [f32; 2], uv1: [f32; 2]) -> Mat3 {
 /// every panel of the picture.
 struct TilingScene {
     quad: QuadPass,
-    panels: [LabelledPanels; 2],
+    grid: PanelGrid,
+    /// The address modes' captions (the modes this device supports).
+    mode_labels: Vec<&'static str>,
+    /// The target's size, which the grid's panels fill.
+    size: (u32, u32),
     /// The seamless and the seamed tile, and the address modes' marker texture.
     tiles: [Arc<Image>; 2],
     marker: Arc<Image>,
@@ -259,12 +267,7 @@ impl TilingScene {
         let tiles = [upload("seamless tile", &brick_tile(false))?, upload("seamed tile", &brick_tile(true))?];
         let marker = upload("marker texture", &marker_texture())?;
         let modes = address_mode_list(device);
-        let target = TargetDesc { format: FORMAT, depth: false };
-        let mode_labels: Vec<&str> = modes.iter().map(|m| m.1).collect();
-        let panels = [
-            LabelledPanels::new(device, &WALLPAPER_LABELS, 2, target)?,
-            LabelledPanels::new(device, &mode_labels, mode_labels.len(), target)?,
-        ];
+        let grid = PanelGrid::new(device, TARGET, plain_background)?;
         let precision = precision_picture(&PrecisionScene::new(device, PRECISION_SIZE)?)?;
         // Outside the picture (a window larger than it) the border's black shows.
         let border = SamplerDesc { border: vk::BorderColor::FLOAT_OPAQUE_BLACK, ..SamplerDesc::NEAREST }
@@ -275,7 +278,9 @@ impl TilingScene {
         let quad = QuadPass::new(device, FORMAT, &precision_image, &border)?;
         let mut scene = TilingScene {
             quad,
-            panels,
+            grid,
+            mode_labels: modes.iter().map(|m| m.1).collect(),
+            size: (1, 1),
             tiles,
             marker,
             modes: modes.iter().map(|m| m.0).collect(),
@@ -306,10 +311,10 @@ impl TilingScene {
     /// The size of picture `index` as the lesson writes it.
     fn picture_size(&self, index: usize) -> Result<(u32, u32)> {
         Ok(match index {
-            0 => PanelLayout::around(&WALLPAPER_LABELS, 2, (WALLPAPER_PANEL, WALLPAPER_PANEL))?.size(),
+            0 => GridLayout::new(WALLPAPER_LABELS.len(), 2, (WALLPAPER_PANEL, WALLPAPER_PANEL))?.size(),
             1 => {
                 let n = self.modes.len();
-                PanelLayout::around(&vec!["mode"; n], n, (ADDRESS_PANEL, ADDRESS_PANEL))?.size()
+                GridLayout::new(n, n, (ADDRESS_PANEL, ADDRESS_PANEL))?.size()
             }
             _ => self.precision.dimensions(),
         })
@@ -332,7 +337,19 @@ impl TilingScene {
                 .collect::<Result<_>>()?,
             _ => Vec::new(),
         };
+        self.arrange()?;
         self.fit_view();
+        Ok(())
+    }
+
+    /// Lays the current picture's panels out for the target's size (the precision picture
+    /// has none).
+    fn arrange(&mut self) -> Result<()> {
+        match self.picture {
+            0 => self.grid.arrange(&WALLPAPER_LABELS, 2, self.size)?,
+            1 => self.grid.arrange(&self.mode_labels, self.mode_labels.len(), self.size)?,
+            _ => return Ok(()),
+        };
         Ok(())
     }
 
@@ -341,8 +358,7 @@ impl TilingScene {
     fn fit_view(&mut self) {
         let (rect, texels) = match self.picture {
             0 | 1 => {
-                let r = self.panels[self.picture].layout().rect(0);
-                let rect = [r.offset.x, r.offset.y, r.extent.width as i32, r.extent.height as i32].map(f64::from);
+                let rect = self.grid.layout().map_or([0, 0, 1, 1], |l| l.panel_rect(0)).map(f64::from);
                 let texels = if self.picture == 0 { 64.0 * f64::from(self.repeats) } else { 3.0 * 32.0 };
                 (rect, texels)
             }
@@ -408,21 +424,9 @@ impl Scene for TilingScene {
     }
 
     fn pointer(&mut self, input: Pointer) -> bool {
-        // Every panel shows the same texture region as panel 0: a wheel over another panel
-        // zooms about the same point of panel 0, which the view maps.
-        let input = match (input, self.picture) {
-            (Pointer::Wheel { lines, x, y }, 0 | 1) => {
-                let layout = self.panels[self.picture].layout();
-                let first = layout.rect(0).offset;
-                let under = (0..layout.len()).map(|i| layout.rect(i)).find(|r| {
-                    let (x0, y0) = (r.offset.x as f32, r.offset.y as f32);
-                    (x0..x0 + r.extent.width as f32).contains(&x) && (y0..y0 + r.extent.height as f32).contains(&y)
-                });
-                let (dx, dy) = under.map_or((0, 0), |r| (r.offset.x - first.x, r.offset.y - first.y));
-                Pointer::Wheel { lines, x: x - dx as f32, y: y - dy as f32 }
-            }
-            (other, _) => other,
-        };
+        // Every panel shows the same texture region as panel 0: input over any panel acts
+        // as if over the same place of panel 0, which the view maps.
+        let input = if self.picture < 2 { self.grid.to_first_panel(input) } else { input };
         self.view.pointer(input)
     }
 
@@ -446,13 +450,12 @@ impl Scene for TilingScene {
     }
 
     fn target(&self) -> TargetDesc {
-        TargetDesc { format: FORMAT, depth: false }
+        TARGET
     }
 
     fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        for panels in &mut self.panels {
-            panels.resize(width, height)?;
-        }
+        self.size = (width, height);
+        self.arrange()?;
         self.fit_view();
         Ok(())
     }
@@ -471,13 +474,9 @@ impl Scene for TilingScene {
                 Ok(())
             });
         }
-        let (panels, sets, m) = (&self.panels[picture], &self.sets, self.panel_matrix());
-        frame.target.record_pass(frame.cmd, Load::Clear(BACKGROUND), |cmd| {
-            for (i, set) in sets.iter().enumerate() {
-                panels.viewport(cmd, i);
-                quad.draw(cmd, set, m);
-            }
-            panels.draw_frame(cmd);
+        let (sets, m) = (&self.sets, self.panel_matrix());
+        self.grid.record(frame.cmd, frame.target, |cmd, i| {
+            quad.draw(cmd, &sets[i], m);
             Ok(())
         })
     }
@@ -507,7 +506,7 @@ fn run(args: Args) -> Result<()> {
 
 fn main() -> ExitCode {
     let args: Args = lesson::parse(CONTROLS);
-    let size = match PanelLayout::around(&WALLPAPER_LABELS, 2, (WALLPAPER_PANEL, WALLPAPER_PANEL)) {
+    let size = match GridLayout::new(WALLPAPER_LABELS.len(), 2, (WALLPAPER_PANEL, WALLPAPER_PANEL)) {
         Ok(layout) => layout.size(),
         Err(e) => return lesson::main(|| Err(e)),
     };

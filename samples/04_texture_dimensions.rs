@@ -19,8 +19,8 @@
 //! ## Output
 //! - `out/04_texture_dimensions_1d.png`: the 1D colormap, drawn through a `sampler1D`.
 //! - `out/04_texture_dimensions_slices.png`: axial, coronal and sagittal slices of the volume,
-//!   each labelled (the panels are viewports of one pass, their captions drawn over the gaps
-//!   by `parvo::scenes::labelled_panels`, so the window shows exactly the PNG).
+//!   each labelled (the panels are viewports of one pass, over a backdrop of gaps and captions
+//!   drawn by `parvo::scenes::panel_grid`, so the window shows exactly the PNG).
 //! - `out/04_texture_dimensions_xray.png`: the X-ray of the phantom from the front (the skull's
 //!   outline, the two ventricles dark inside it), turned by `--angle`.
 //!
@@ -44,7 +44,8 @@ use glam::{Mat3, Vec3};
 use parvo::geometry::orbit::Orbit;
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
-use parvo::scenes::labelled_panels::{LabelledPanels, PanelLayout};
+use parvo::scenes::panel_grid::{plain_background, PanelGrid};
+use parvo::text::label::GridLayout;
 use parvo::vulkan::commands::draw;
 use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
@@ -249,7 +250,7 @@ const STRIP_HEIGHT: u32 = 32;
 fn picture_size(index: usize, size: u32) -> Result<(u32, u32)> {
     Ok(match index {
         0 => (size, size),
-        1 => PanelLayout::around(&SLICE_LABELS, 3, (size, size))?.size(),
+        1 => GridLayout::new(SLICE_LABELS.len(), 3, (size, size))?.size(),
         _ => (size, STRIP_HEIGHT),
     })
 }
@@ -270,7 +271,7 @@ struct VolumeScene {
     strip: GraphicsPipeline,
     slice: GraphicsPipeline,
     xray: GraphicsPipeline,
-    panels: LabelledPanels,
+    grid: PanelGrid,
     set: DescriptorSet,
     /// The 3D texture (`R8_UNORM`).
     volume: Arc<Image>,
@@ -353,13 +354,13 @@ impl VolumeScene {
         let strip = pipeline("colormap strip", shaders::COLORMAP_STRIP_FRAG, 0)?;
         let slice = pipeline("volume slice", shaders::VOLUME_SLICE_FRAG, std::mem::size_of::<SlicePush>())?;
         let xray = pipeline("volume x-ray", shaders::VOLUME_XRAY_FRAG, std::mem::size_of::<XrayPush>())?;
-        let panels = LabelledPanels::new(device, &SLICE_LABELS, 3, TargetDesc { format: FORMAT, depth: false })?;
+        let grid = PanelGrid::new(device, TargetDesc { format: FORMAT, depth: false }, plain_background)?;
         let view = XrayView { angle_deg, pitch_deg: 0.0, zoom: 1.0, steps };
         Ok(VolumeScene {
             strip,
             slice,
             xray,
-            panels,
+            grid,
             set,
             volume,
             picture: 0,
@@ -449,7 +450,9 @@ impl Scene for VolumeScene {
     }
 
     fn resize(&mut self, width: u32, height: u32) -> Result<()> {
-        self.panels.resize(width, height)
+        // The slices' grid (the other pictures are one image each).
+        self.grid.arrange(&SLICE_LABELS, 3, (width, height))?;
+        Ok(())
     }
 
     fn record(&mut self, frame: &mut Frame<'_>) -> Result<()> {
@@ -466,15 +469,12 @@ impl Scene for VolumeScene {
                 })
             }
             1 => {
-                let (slice, panels, position) = (&self.slice, &self.panels, self.slice_at);
-                frame.target.record_pass(frame.cmd, black, |cmd| {
+                let (slice, position) = (&self.slice, self.slice_at);
+                self.grid.record(frame.cmd, frame.target, |cmd, axis| {
+                    // Bound per panel: the grid's backdrop was drawn with its own pipeline.
                     slice.bind(cmd, Some(set));
-                    for axis in 0..3 {
-                        panels.viewport(cmd, axis);
-                        slice.push(cmd, &SlicePush { axis: axis as i32, position });
-                        draw(device, cmd, 3);
-                    }
-                    panels.draw_frame(cmd);
+                    slice.push(cmd, &SlicePush { axis: axis as i32, position });
+                    draw(device, cmd, 3);
                     Ok(())
                 })
             }
@@ -586,8 +586,8 @@ mod tests {
         let mut scene = VolumeScene::new(&device, 64, 0.0, 16, 0.5).unwrap();
         let slices = render_picture(&device, &mut scene, 1, 128).unwrap();
         // The axial slice is the first panel of the labelled picture.
-        let r = PanelLayout::around(&SLICE_LABELS, 3, (128, 128)).unwrap().rect(0);
-        let axial = image::imageops::crop_imm(&slices, r.offset.x as u32, r.offset.y as u32, 128, 128).to_image();
+        let [x, y, ..] = GridLayout::new(SLICE_LABELS.len(), 3, (128, 128)).unwrap().panel_rect(0);
+        let axial = image::imageops::crop_imm(&slices, x, y, 128, 128).to_image();
         let table = colormap();
         let entry = |i: usize| [table[4 * i], table[4 * i + 1], table[4 * i + 2], 255];
         // Pixel (64, 64) is the centre (x = 0, y = 0): brain.

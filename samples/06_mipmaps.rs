@@ -69,7 +69,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
-use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::plane::{
     plane_texture, plane_texture_image, PlaneCamera, PlanePass, PlaneScene, Shading, PLANE_FORMAT,
 };
@@ -497,19 +497,7 @@ impl Scene for MipmapScene {
     }
 
     fn pointer(&mut self, input: Pointer) -> bool {
-        match input {
-            // Drag up looks up towards the horizon, down looks down at the plane.
-            Pointer::Drag { button: Button::Left, dy, .. } => {
-                self.camera.pitch_deg = (self.camera.pitch_deg + 0.2 * dy).clamp(3.0, 80.0);
-                dy != 0.0
-            }
-            // Each notch narrows the field of view by 10 % (zoom in) or widens it.
-            Pointer::Wheel { lines, .. } => {
-                self.camera.fov_y_deg = (self.camera.fov_y_deg * 0.9f32.powf(lines)).clamp(5.0, 100.0);
-                lines != 0.0
-            }
-            Pointer::Drag { .. } => false,
-        }
+        self.camera.pointer(input)
     }
 
     fn pictures(&self) -> &'static [&'static str] {

@@ -52,7 +52,7 @@ use std::sync::Arc;
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::measure::metrics::flip_mean;
 use parvo::measure::stats::median;
-use parvo::scene::{Button, Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scene::{Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::plane::{plane_texture_image, PlaneCamera, PlanePass, PlaneScene, Shading, PLANE_FORMAT};
 use parvo::texture::mip_chain;
 use parvo::texture::MipGen;
@@ -318,17 +318,7 @@ impl Scene for AnisoScene {
     }
 
     fn pointer(&mut self, input: Pointer) -> bool {
-        match input {
-            Pointer::Drag { button: Button::Left, dy, .. } => {
-                self.camera.pitch_deg = (self.camera.pitch_deg + 0.2 * dy).clamp(3.0, 80.0);
-                dy != 0.0
-            }
-            Pointer::Wheel { lines, .. } => {
-                self.camera.fov_y_deg = (self.camera.fov_y_deg * 0.9f32.powf(lines)).clamp(5.0, 100.0);
-                lines != 0.0
-            }
-            Pointer::Drag { .. } => false,
-        }
+        self.camera.pointer(input)
     }
 
     fn pictures(&self) -> &'static [&'static str] {

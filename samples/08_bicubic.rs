@@ -98,7 +98,7 @@ impl BicubicScene {
         let view = PanZoom::new(f64::from(card.width()), [0.0, 0.0, 1.0, 1.0]);
         Ok(BicubicScene {
             pass: MagnifyPass::new(device, &card, FORMAT)?,
-            grid: PanelGrid::new(device, FORMAT, plain_background)?,
+            grid: PanelGrid::new(device, TargetDesc { format: FORMAT, depth: false }, plain_background)?,
             alone: None,
             view,
             size: (1, 1),

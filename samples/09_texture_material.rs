@@ -394,7 +394,7 @@ impl MaterialScene {
     fn new(device: &Arc<Device>, material: [f32; 3], light: Vec3) -> Result<Self> {
         Ok(MaterialScene {
             combiner: Combiner::new(device, &TextureSet::new())?,
-            grid: PanelGrid::new(device, FORMAT, checkerboard)?,
+            grid: PanelGrid::new(device, TargetDesc { format: FORMAT, depth: false }, checkerboard)?,
             alone: None,
             start: (material, light),
             material: 0,

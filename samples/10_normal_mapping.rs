@@ -62,7 +62,7 @@ use parvo::geometry::vertex::VertexLayout;
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::scene::{render_headless, Button, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::panel_grid::PanelGrid;
-use parvo::scenes::textured_quad::quad;
+use parvo::scenes::textured_quad::QuadPass;
 use parvo::text::label::GridLayout;
 use parvo::vulkan::commands::draw_indexed;
 use parvo::vulkan::shaders;
@@ -332,22 +332,13 @@ fn plane_background(width: u32, height: u32) -> image::RgbaImage {
     image::RgbaImage::from_pixel(width, height, image::Rgba([r, g, b, 255]))
 }
 
-/// The std430 `mat3` of `texture_quad.vert`: three columns padded to 16 bytes.
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct QuadPush {
-    uv_transform: [[f32; 4]; 3],
-}
-
 /// The second picture's two panels, the height field and the normal map, as textures drawn
-/// through a UV matrix (lesson 01's textured quad): 1:1 they are the images themselves.
+/// through a UV matrix (lesson 01's textured quad, the engine's [`QuadPass`]): 1:1 they are the
+/// images themselves.
 struct MapPanels {
-    pipeline: GraphicsPipeline,
+    quad: QuadPass,
     // Height field, normal map: each set keeps its texture alive.
     sets: [DescriptorSet; 2],
-    vertices: Buffer,
-    indices: Buffer,
-    device: Arc<Device>,
 }
 
 impl MapPanels {
@@ -355,37 +346,16 @@ impl MapPanels {
         // Shown as pictures: sRGB textures into the sRGB target, so each byte arrives as it is
         // (decoded on read, encoded on write), and NEAREST to see single texels.
         let sampler = Sampler::new(device, "map picture nearest", SamplerDesc::NEAREST)?;
-        let set = |name: &str, img: &image::RgbaImage| -> Result<DescriptorSet> {
-            let tex = texture::upload_rgba8(device, name, img, FORMAT)?;
-            DescriptorSet::new(device, name, &[Binding::fragment_texture(&tex, &sampler)])
-        };
-        let sets = [set("height field picture", heights)?, set("normal map picture", map)?];
-        let layout = VertexLayout::QUAD;
-        let (bindings, attributes) = (layout.bindings(), layout.descriptions());
-        let pipeline = GraphicsPipeline::new(
-            device,
-            &GraphicsDesc {
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                set_layouts: &[sets[0].layout],
-                push_constant_bytes: std::mem::size_of::<QuadPush>() as u32,
-                ..GraphicsDesc::new("map picture", shaders::TEXTURE_QUAD_VERT, shaders::TEXTURE_QUAD_FRAG, FORMAT)
-            },
-        )?;
-        // One quad filling the viewport, UVs 0…1 across it.
-        let whole = quad(-1.0, -1.0, 1.0, 1.0, [0.0, 0.0], [1.0, 1.0]);
-        let vertices = Buffer::with_data(device, "map quad", vk::BufferUsageFlags::VERTEX_BUFFER, &whole)?;
-        let indices =
-            Buffer::with_data(device, "map quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &[0u32, 1, 2, 0, 2, 3])?;
-        Ok(MapPanels { pipeline, sets, vertices, indices, device: device.clone() })
+        let heights = texture::upload_rgba8(device, "height field picture", heights, FORMAT)?;
+        let map = texture::upload_rgba8(device, "normal map picture", map, FORMAT)?;
+        let sets =
+            [QuadPass::descriptor_set(device, &heights, &sampler)?, QuadPass::descriptor_set(device, &map, &sampler)?];
+        Ok(MapPanels { quad: QuadPass::new(device, FORMAT, &heights, &sampler)?, sets })
     }
 
     /// Draws panel `index` (0 heights, 1 map) into the current viewport through `uv`.
     fn record(&self, cmd: vk::CommandBuffer, index: usize, uv: Mat3) {
-        let c = |v: Vec3| [v.x, v.y, v.z, 0.0];
-        self.pipeline.bind(cmd, Some(self.sets[index.min(1)].set));
-        self.pipeline.push(cmd, &QuadPush { uv_transform: [c(uv.x_axis), c(uv.y_axis), c(uv.z_axis)] });
-        draw_indexed(&self.device, cmd, &self.vertices, &self.indices, 6);
+        self.quad.draw(cmd, &self.sets[index.min(1)], uv);
     }
 }
 
@@ -455,7 +425,7 @@ impl NormalMapScene {
             plane: Plane::new(device, map)?,
             maps: MapPanels::new(device, &height_picture(heights), map)?,
             map_labels: map_labels(map),
-            grid: PanelGrid::new(device, FORMAT, plane_background)?,
+            grid: PanelGrid::new(device, TargetDesc { format: FORMAT, depth: false }, plane_background)?,
             show: Show::Four,
             start_light: light,
             light,

@@ -43,6 +43,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
+use parvo::measure::rng::Rng;
 use parvo::measure::stats::median;
 use parvo::mesh_obj::{MeshObjFile, ObjOptions};
 
@@ -153,24 +154,6 @@ struct Args {
 }
 
 // ===== Generated files =====
-
-/// xorshift64*: a tiny deterministic generator, so every machine writes the same files.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// A point on a torus (radii `big`, `small`) at angles `u`, `v` (in turns), pushed along
 /// its normal by `bump`; and that normal.

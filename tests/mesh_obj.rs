@@ -452,38 +452,11 @@ fn fuzz_regression_vertical_tab_before_a_colour() {
     assert_eq!(ok[0].diffuse, Some([0.5; 3]));
 }
 
-/// Everything a load gives, as text that differs wherever a bit differs (`{:?}` of an f32
-/// prints the shortest digits that read back to the same bits), except the timings.
+/// A load's result as text: the mesh's [`MeshObjFile::content_fingerprint`] or the error.
 fn fingerprint(result: &parvo::Result<MeshObjFile>) -> String {
     match result {
         Err(e) => format!("error: {e}"),
-        Ok(m) => {
-            let s = m.stats();
-            format!(
-                "{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}",
-                m.positions(),
-                m.normals(),
-                m.uvs(),
-                m.indices(),
-                m.parts(),
-                m.materials(),
-                m.warnings(),
-                (
-                    s.positions,
-                    s.texcoords,
-                    s.normals,
-                    s.faces,
-                    s.vertices,
-                    s.triangles,
-                    s.objects,
-                    s.groups,
-                    s.bounds_min,
-                    s.bounds_max,
-                    s.surface_area,
-                    s.concave_faces
-                )
-            )
-        }
+        Ok(m) => m.content_fingerprint(),
     }
 }
 

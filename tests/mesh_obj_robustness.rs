@@ -14,22 +14,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use parvo::measure::rng::Rng;
 use parvo::mesh_obj::{load_mtl_bytes, MeshObjFile, ObjOptions};
-
-/// xorshift64*: a tiny deterministic generator, so a failure reproduces from its seed.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
 
 /// Tokens that have broken OBJ loaders: extreme and relative indices, non-finite numbers,
 /// separators, bytes that are not UTF-8, line continuations.
@@ -91,24 +77,11 @@ const INTERESTING: &[&str] = &[
     "\u{b}Ks 1 2",
 ];
 
-/// Everything a load gives, as text that differs wherever a bit differs, except timings.
+/// A load's result as text: the mesh's [`MeshObjFile::content_fingerprint`] or the error.
 fn fingerprint(result: &parvo::Result<MeshObjFile>) -> String {
     match result {
         Err(e) => format!("error: {e}"),
-        Ok(m) => {
-            let s = m.stats();
-            format!(
-                "{:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
-                m.positions(),
-                m.normals(),
-                m.uvs(),
-                m.indices(),
-                m.parts(),
-                m.materials(),
-                m.warnings(),
-                (s.positions, s.texcoords, s.normals, s.faces, s.vertices, s.triangles, s.objects, s.groups),
-            ) + &format!(" {:?} {:?} {:?} {}", s.bounds_min, s.bounds_max, s.surface_area, s.concave_faces)
-        }
+        Ok(m) => m.content_fingerprint(),
     }
 }
 

@@ -20,29 +20,19 @@ use parvo::geometry::pan_zoom::PanZoom;
 use parvo::lesson::noise_texture;
 use parvo::measure::screenshot::{assert_clean, lavapipe, output_dir};
 use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
-use parvo::scenes::textured_quad::{quad, QuadVertex};
+use parvo::scenes::textured_quad::QuadPass;
 use parvo::vulkan::offscreen::Load;
-use parvo::vulkan::shaders;
 use parvo::window::{self, WindowOptions};
-use parvo::{texture, vk, Binding, Buffer, DescriptorSet, Device, DeviceConfig, GraphicsDesc, GraphicsPipeline};
+use parvo::{texture, vk, DescriptorSet, Device, DeviceConfig};
 use parvo::{ImageDesc, Result, Sampler, SamplerDesc, Validation};
 
-/// std430 `mat3` for `texture_quad.vert`: three columns padded to 16 bytes.
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
-    uv_transform: [[f32; 4]; 3],
-}
-
-/// The test's scene: a 64×64 noise texture over the whole window.
+/// The test's scene: a 64×64 noise texture over the whole window, drawn by the engine's
+/// [`QuadPass`] (lesson 01's quad pipeline).
 struct NoiseScene {
-    pipeline: GraphicsPipeline,
+    quad: QuadPass,
     sets: [DescriptorSet; 2],
-    vertices: Buffer,
-    indices: Buffer,
     bilinear: bool,
     view: PanZoom,
-    device: Arc<Device>,
 }
 
 const TEXELS: u32 = 64;
@@ -58,54 +48,12 @@ impl NoiseScene {
         let repeat = vk::SamplerAddressMode::REPEAT;
         let nearest = Sampler::new(device, "nearest", SamplerDesc::NEAREST.with_address(repeat))?;
         let linear = Sampler::new(device, "linear", SamplerDesc::LINEAR.with_address(repeat))?;
-        let set = |s: &Arc<Sampler>| DescriptorSet::new(device, "noise", &[Binding::fragment_texture(&texture, s)]);
-        let sets = [set(&nearest)?, set(&linear)?];
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<QuadVertex>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let attributes = [
-            vk::VertexInputAttributeDescription {
-                location: 0,
-                binding: 0,
-                format: vk::Format::R32G32_SFLOAT,
-                offset: 0,
-            },
-            vk::VertexInputAttributeDescription {
-                location: 1,
-                binding: 0,
-                format: vk::Format::R32G32_SFLOAT,
-                offset: 8,
-            },
+        let sets = [
+            QuadPass::descriptor_set(device, &texture, &nearest)?,
+            QuadPass::descriptor_set(device, &texture, &linear)?,
         ];
-        let pipeline = GraphicsPipeline::new(
-            device,
-            &GraphicsDesc {
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
-                set_layouts: &[sets[0].layout],
-                push_constant_bytes: std::mem::size_of::<Push>() as u32,
-                ..GraphicsDesc::new(
-                    "noise quad",
-                    shaders::TEXTURE_QUAD_VERT,
-                    shaders::TEXTURE_QUAD_FRAG,
-                    vk::Format::R8G8B8A8_UNORM,
-                )
-            },
-        )?;
-        let corners = quad(-1.0, -1.0, 1.0, 1.0, [0.0, 0.0], [1.0, 1.0]);
-        let vertices = Buffer::with_data(device, "quad", vk::BufferUsageFlags::VERTEX_BUFFER, &corners)?;
-        let indices = Buffer::with_data(device, "quad", vk::BufferUsageFlags::INDEX_BUFFER, &[0u32, 1, 2, 0, 2, 3])?;
-        Ok(NoiseScene {
-            pipeline,
-            sets,
-            vertices,
-            indices,
-            bilinear: false,
-            view: PanZoom::new(f64::from(TEXELS), [0.0, 0.0, 1.0, 1.0]),
-            device: device.clone(),
-        })
+        let quad = QuadPass::new(device, vk::Format::R8G8B8A8_UNORM, &texture, &nearest)?;
+        Ok(NoiseScene { quad, sets, bilinear: false, view: PanZoom::new(f64::from(TEXELS), [0.0, 0.0, 1.0, 1.0]) })
     }
 }
 
@@ -145,13 +93,9 @@ impl Scene for NoiseScene {
         // Scroll a quarter of the texture per second: the picture moves with time.
         let scroll = Mat3::from_translation(glam::Vec2::new((frame.time * 0.25) as f32, 0.0));
         let m = scroll * self.view.matrix();
-        let c = |v: glam::Vec3| [v.x, v.y, v.z, 0.0];
-        let push = Push { uv_transform: [c(m.x_axis), c(m.y_axis), c(m.z_axis)] };
-        let set = self.sets[usize::from(self.bilinear)].set;
+        let set = &self.sets[usize::from(self.bilinear)];
         frame.target.record_pass(frame.cmd, Load::Clear([0.0, 0.0, 0.0, 1.0]), |cmd| {
-            self.pipeline.bind(cmd, Some(set));
-            self.pipeline.push(cmd, &push);
-            parvo::vulkan::commands::draw_indexed(&self.device, cmd, &self.vertices, &self.indices, 6);
+            self.quad.draw(cmd, set, m);
             Ok(())
         })
     }

@@ -12,6 +12,7 @@ pub mod normal_truth;
 #[cfg(feature = "report")]
 pub mod plot;
 pub mod relief_truth;
+pub mod rng;
 #[cfg(feature = "report")]
 pub mod screenshot;
 pub mod stats;

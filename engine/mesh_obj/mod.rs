@@ -303,6 +303,20 @@ impl MeshObjFile {
         &self.stats
     }
 
+    /// Everything the load produced except its timings, as text that differs wherever a bit
+    /// differs (`{:?}` of an `f32` prints the shortest digits that read back to the same
+    /// bits): two loads of the same bytes with other options that must not change the result
+    /// (threads on or off, from a file or from memory) give the same string.
+    pub fn content_fingerprint(&self) -> String {
+        let s = &self.stats;
+        let counts = (s.positions, s.texcoords, s.normals, s.faces, s.vertices, s.triangles, s.objects, s.groups);
+        let measures = (s.bounds_min, s.bounds_max, s.surface_area, s.concave_faces);
+        format!(
+            "{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{:?}\n{counts:?}\n{measures:?}",
+            self.positions, self.normals, self.uvs, self.indices, self.parts, self.materials, self.warnings
+        )
+    }
+
     /// The vertices interleaved for one vertex buffer, with only the attributes present.
     /// The attribute arrays are checked for equal lengths first, so a bug can never upload
     /// a buffer whose last vertices read past the end of an array.

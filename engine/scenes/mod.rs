@@ -8,7 +8,6 @@
 
 pub mod affine;
 pub mod earth;
-pub mod labelled_panels;
 pub mod magnifier;
 pub mod magnify_pass;
 pub mod panel_grid;

@@ -1,13 +1,15 @@
-//! A labelled multi-panel picture drawn live, in one pass: lessons 08, 09 and 10 show the cases
-//! they compare side by side, each panel under a caption band that says what it is, in the
-//! PNG and in the window alike.
+//! A labelled multi-panel picture drawn live, in one pass: lessons 02, 03, 04, 08, 09 and 10
+//! show the cases they compare side by side, each panel under a caption band that says what
+//! it is, in the PNG and in the window alike.
 //!
-//! The bands, their text and the gaps do not change from frame to frame, so they are made
-//! once per size on the CPU ([`GridLayout::backdrop`], the very pixels of
+//! Why not label the PNG afterwards on the CPU? Because the window shows the same scene, and
+//! a window capture and the PNG should agree pixel for pixel, captions included. The bands,
+//! their text and the gaps do not change from frame to frame, so they are made once per size
+//! on the CPU ([`GridLayout::backdrop`], the very pixels of
 //! [`labelled_grid`](crate::text::label::labelled_grid)) and uploaded as one texture, the
-//! **backdrop**. Each frame draws it 1:1 (`NEAREST`, every pixel centre on a texel centre, so
-//! the bytes arrive unchanged), then each panel into its own viewport over it. A window that
-//! is resized gets a new layout and backdrop (in `Scene::resize`, never per frame).
+//! **backdrop**. Each frame draws it 1:1 (`texelFetch`: the bytes arrive unchanged), then each
+//! panel into its own viewport over it. A window that is resized gets a new layout and
+//! backdrop (in `Scene::resize` or on a key, never per frame).
 
 use std::sync::Arc;
 
@@ -15,9 +17,10 @@ use ash::vk;
 
 use crate::error::Result;
 use crate::lesson::GRID_GREY;
-use crate::scene::Pointer;
+use crate::scene::{Pointer, TargetDesc};
 use crate::text::label::GridLayout;
 use crate::texture;
+use crate::texture::mip_chain::srgb_to_linear;
 use crate::vulkan::commands::{draw, set_viewport};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
@@ -26,18 +29,9 @@ use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::{Sampler, SamplerDesc};
 use crate::vulkan::shaders;
 
-/// The push constants of `sample_affine.frag`: texture coordinate = origin + dx·x + dy·y.
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
-    origin: [f32; 4],
-    dx: [f32; 4],
-    dy: [f32; 4],
-}
-
 /// What fills a panel's place in the backdrop, under the panel: the grid's grey, the colour
-/// a lesson clears behind its drawing (lesson 10), or a checkerboard under panels with
-/// transparent parts (lesson 09).
+/// a lesson's 3D panels show behind their object (lessons 02 and 10), or a checkerboard under
+/// panels with transparent parts (lesson 09).
 pub type PanelBackground = fn(u32, u32) -> image::RgbaImage;
 
 /// The grid's grey: panels that cover their place entirely.
@@ -67,24 +61,31 @@ pub struct PanelGrid {
 }
 
 impl PanelGrid {
-    /// A grid that draws into targets of `format` (`R8G8B8A8_UNORM` or `_SRGB`; the backdrop
-    /// texture gets the same format, so its bytes pass through unchanged either way).
-    pub fn new(device: &Arc<Device>, format: vk::Format, background: PanelBackground) -> Result<Self> {
+    /// A grid that draws into targets described by `target` (the scene's: `R8G8B8A8_UNORM` or
+    /// `_SRGB`, with or without depth). The backdrop texture gets the target's format, so its
+    /// bytes pass through unchanged either way.
+    pub fn new(device: &Arc<Device>, target: TargetDesc, background: PanelBackground) -> Result<Self> {
+        // texelFetch ignores the sampler's filter, but a combined image sampler needs one.
         let sampler = Sampler::new(device, "backdrop nearest", SamplerDesc::NEAREST)?;
         // A 1×1 texture, only so the pipeline has its set layout before the first backdrop.
-        let placeholder = texture::upload_rgba8(device, "backdrop placeholder", &plain_background(1, 1), format)?;
+        let placeholder =
+            texture::upload_rgba8(device, "backdrop placeholder", &plain_background(1, 1), target.format)?;
         let layout_set =
             DescriptorSet::new(device, "backdrop layout set", &[Binding::fragment_texture(&placeholder, &sampler)])?;
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
                 set_layouts: &[layout_set.layout],
-                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                // With a depth target the pipeline must name its format (dynamic rendering).
+                // The backdrop's triangle lies at depth 0 and must not write it: the panels'
+                // 3D drawings, drawn next, test against the cleared depth of 1.
+                depth_format: target.depth.then_some(OffscreenTarget::DEPTH_FORMAT),
+                depth_write: false,
                 ..GraphicsDesc::new(
-                    "backdrop",
+                    "panel backdrop",
                     shaders::FULLSCREEN_TRIANGLE_VERT,
-                    shaders::SAMPLE_AFFINE_FRAG_D2,
-                    format,
+                    shaders::PANEL_BACKDROP_FRAG,
+                    target.format,
                 )
             },
         )?;
@@ -94,7 +95,7 @@ impl PanelGrid {
             sampler,
             _layout_set: layout_set,
             background,
-            format,
+            format: target.format,
             device: device.clone(),
         })
     }
@@ -150,28 +151,30 @@ impl PanelGrid {
     }
 
     /// Records the whole picture into `target`: a clear (the grid's grey, for whatever the
-    /// layout leaves over at the right and bottom), the backdrop, and then `panel(cmd, index)`
-    /// for every panel with the viewport and scissor set to it.
+    /// layout leaves over at the right and bottom, and depth to 1), the backdrop, and then
+    /// `panel(cmd, index)` for every panel with the viewport and scissor set to it.
     pub fn record(
         &self,
         cmd: vk::CommandBuffer,
         target: &OffscreenTarget,
         mut panel: impl FnMut(vk::CommandBuffer, usize) -> Result<()>,
     ) -> Result<()> {
-        let grey = f32::from(GRID_GREY) / 255.0;
         // A clear colour is given in the target's encoding: linear light for an sRGB target.
-        let grey = if self.format == vk::Format::R8G8B8A8_SRGB { srgb_to_linear(grey) } else { grey };
+        let grey = if self.format == vk::Format::R8G8B8A8_SRGB {
+            srgb_to_linear(GRID_GREY)
+        } else {
+            f32::from(GRID_GREY) / 255.0
+        };
+        let clear = Load::Clear([grey, grey, grey, 1.0]);
         let Some(backdrop) = &self.backdrop else {
-            return target.record_pass(cmd, Load::Clear([grey, grey, grey, 1.0]), |_| Ok(()));
+            return target.record_pass(cmd, clear, |_| Ok(()));
         };
         let (w, h) = backdrop.layout.size();
-        // uv = (pixel + ½) / size: each pixel centre reads its own texel's centre.
-        let push = Push { origin: [0.0; 4], dx: [1.0 / w as f32, 0.0, 0.0, 0.0], dy: [0.0, 1.0 / h as f32, 0.0, 0.0] };
-        target.record_pass(cmd, Load::Clear([grey, grey, grey, 1.0]), |cmd| {
+        target.record_pass(cmd, clear, |cmd| {
+            // The backdrop's own size, not the target's: every fetch lands inside the texture.
             let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: w, height: h } };
             set_viewport(&self.device, cmd, whole);
             self.pipeline.bind(cmd, Some(backdrop.set.set));
-            self.pipeline.push(cmd, &push);
             draw(&self.device, cmd, 3);
             for index in 0..backdrop.layout.count {
                 set_viewport(&self.device, cmd, self.viewport(index));
@@ -179,14 +182,5 @@ impl PanelGrid {
             }
             Ok(())
         })
-    }
-}
-
-/// The sRGB transfer function's inverse: the linear value an sRGB-encoded `v` stands for.
-fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
     }
 }

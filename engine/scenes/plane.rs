@@ -71,6 +71,24 @@ impl PlaneCamera {
         Some([w[0] * t * s, (w[2] * t + f64::from(self.forward)) * s])
     }
 
+    /// The window's mouse on this camera (lessons 06 and 07): dragging up with the left button
+    /// looks up towards the horizon, down looks down at the plane; each wheel notch narrows
+    /// the field of view by 10 % (zoom in) or widens it. Returns whether the view changed.
+    pub fn pointer(&mut self, input: crate::scene::Pointer) -> bool {
+        use crate::scene::{Button, Pointer};
+        match input {
+            Pointer::Drag { button: Button::Left, dy, .. } => {
+                self.pitch_deg = (self.pitch_deg + 0.2 * dy).clamp(3.0, 80.0);
+                dy != 0.0
+            }
+            Pointer::Wheel { lines, .. } => {
+                self.fov_y_deg = (self.fov_y_deg * 0.9f32.powf(lines)).clamp(5.0, 100.0);
+                lines != 0.0
+            }
+            Pointer::Drag { .. } => false,
+        }
+    }
+
     fn push(&self, width: u32, height: u32, max_aniso: f32) -> PlanePush {
         let tan = (self.fov_y_deg.to_radians() * 0.5).tan();
         PlanePush {

@@ -119,15 +119,7 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
         staging.write(off, data)?;
     }
     device.submit_once(&format!("upload {}", image.desc.name), |cmd| {
-        // Nothing has touched the new image: discard its contents and make the copy wait for
-        // nothing but the layout change.
-        image.barrier(
-            cmd,
-            image.full_range(),
-            (vk::ImageLayout::UNDEFINED, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
-            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
-        );
+        image.begin_copies(cmd);
         let regions: Vec<vk::BufferImageCopy> = offsets
             .iter()
             .enumerate()
@@ -143,29 +135,10 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
                     .image_extent(image.level_extent(i as u32))
             })
             .collect();
-        // SAFETY: the image is in TRANSFER_DST_OPTIMAL; each region was size-checked above.
-        unsafe {
-            device.raw.cmd_copy_buffer_to_image(
-                cmd,
-                staging.raw,
-                image.raw,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &regions,
-            )
-        };
+        // Each region was size-checked above.
+        image.copy_from_buffer(cmd, &staging, &regions);
         if complete {
-            // Fragment (and compute) shaders read the texture next: the copy's writes must be
-            // visible to their sampled reads.
-            image.barrier(
-                cmd,
-                image.full_range(),
-                (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
-                (
-                    vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
-                    vk::AccessFlags2::SHADER_SAMPLED_READ,
-                ),
-            );
+            image.copies_done_for_sampling(cmd);
         }
         Ok(())
     })?;

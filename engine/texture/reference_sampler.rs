@@ -284,29 +284,14 @@ impl ReferenceSampler {
         texel_bits: u32,
         mip_bits: u32,
     ) -> ([f64; 4], [f64; 4]) {
-        let eps = 1.0 / f64::from(1u32 << texel_bits);
         let delta = 1.0 / f64::from(1u32 << mip_bits);
-        let steps = [-1.0, 0.0, 1.0];
-        let mut lo = [f64::INFINITY; 4];
-        let mut hi = [f64::NEG_INFINITY; 4];
-        let axes = image.dims;
-        let combos = 3usize.pow(axes as u32);
-        for l in steps {
-            for k in 0..combos {
-                let mut shift = [0.0; 3];
-                let mut rest = k;
-                for s in shift.iter_mut().take(axes) {
-                    *s = steps[rest % 3] * eps;
-                    rest /= 3;
-                }
-                let v = self.sample_perturbed(image, coord, ddx, ddy, Perturbation { texel: shift, lod: l * delta });
-                for c in 0..4 {
-                    lo[c] = lo[c].min(v[c]);
-                    hi[c] = hi[c].max(v[c]);
-                }
+        let mut range = Range::EMPTY;
+        for lod in [-delta, 0.0, delta] {
+            for texel in texel_shifts(image.dims, texel_bits) {
+                range.widen(self.sample_perturbed(image, coord, ddx, ddy, Perturbation { texel, lod }));
             }
         }
-        (lo, hi)
+        (range.lo, range.hi)
     }
 
     /// The **anisotropic reference** the spec's note describes: `N = ⌈η⌉` samples spaced
@@ -316,14 +301,9 @@ impl ReferenceSampler {
     pub fn sample_anisotropic(&self, image: &RefImage, coord: [f64; 3], ddx: [f64; 3], ddy: [f64; 3]) -> [f64; 4] {
         let (base, eta) = self.lod_base(image, ddx, ddy);
         let lambda = self.lod(base, 0.0);
-        let e = image.levels[0].0;
-        let len = |d: [f64; 3]| (0..image.dims).map(|a| (d[a] * f64::from(e[a])).powi(2)).sum::<f64>();
-        let major = if len(ddx) >= len(ddy) { ddx } else { ddy };
         let n = eta.ceil().max(1.0) as usize;
         let mut acc = [0.0f64; 4];
-        for i in 0..n {
-            let t = (i as f64 + 0.5) / n as f64 - 0.5;
-            let c: [f64; 3] = std::array::from_fn(|a| coord[a] + t * major[a]);
+        for c in along_major_axis(image, coord, ddx, ddy, n) {
             let v = self.sample_at_lod(image, c, lambda, [0.0; 3]);
             for k in 0..4 {
                 acc[k] += v[k] / n as f64;
@@ -345,39 +325,73 @@ impl ReferenceSampler {
         mip_bits: u32,
     ) -> ([f64; 4], [f64; 4]) {
         let (base, eta) = self.lod_base(image, ddx, ddy);
-        let e = image.levels[0].0;
-        let len = |d: [f64; 3]| (0..image.dims).map(|a| (d[a] * f64::from(e[a])).powi(2)).sum::<f64>();
-        let major = if len(ddx) >= len(ddy) { ddx } else { ddy };
         let n = eta.ceil().max(1.0) as usize;
-        let eps = 1.0 / f64::from(1u32 << texel_bits);
         let delta = 1.0 / f64::from(1u32 << mip_bits);
         let (mut lo, mut hi) = ([0.0f64; 4], [0.0f64; 4]);
-        for i in 0..n {
-            let t = (i as f64 + 0.5) / n as f64 - 0.5;
-            let c: [f64; 3] = std::array::from_fn(|a| coord[a] + t * major[a]);
-            let (mut l, mut h) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+        for c in along_major_axis(image, coord, ddx, ddy, n) {
+            let mut range = Range::EMPTY;
             for dl in [-delta, 0.0, delta] {
                 let lambda = self.lod(base, dl);
-                for k in 0..3usize.pow(image.dims as u32) {
-                    let mut shift = [0.0; 3];
-                    let mut rest = k;
-                    for s in shift.iter_mut().take(image.dims) {
-                        *s = [-eps, 0.0, eps][rest % 3];
-                        rest /= 3;
-                    }
-                    let v = self.sample_at_lod(image, c, lambda, shift);
-                    for ch in 0..4 {
-                        l[ch] = l[ch].min(v[ch]);
-                        h[ch] = h[ch].max(v[ch]);
-                    }
+                for shift in texel_shifts(image.dims, texel_bits) {
+                    range.widen(self.sample_at_lod(image, c, lambda, shift));
                 }
             }
             for ch in 0..4 {
-                lo[ch] += l[ch] / n as f64;
-                hi[ch] += h[ch] / n as f64;
+                lo[ch] += range.lo[ch] / n as f64;
+                hi[ch] += range.hi[ch] / n as f64;
             }
         }
         (lo, hi)
+    }
+}
+
+/// The texel-coordinate shifts of the acceptance range: every combination of `{−ε, 0, +ε}`
+/// on each of the image's `dims` axes, `ε = 2^−texel_bits` texels (3, 9 or 27 shifts).
+fn texel_shifts(dims: usize, texel_bits: u32) -> impl Iterator<Item = [f64; 3]> {
+    let eps = 1.0 / f64::from(1u32 << texel_bits);
+    (0..3usize.pow(dims as u32)).map(move |k| {
+        let mut shift = [0.0; 3];
+        let mut rest = k;
+        for s in shift.iter_mut().take(dims) {
+            *s = [-eps, 0.0, eps][rest % 3];
+            rest /= 3;
+        }
+        shift
+    })
+}
+
+/// The `n` sample positions of the anisotropic reference: spaced evenly along the
+/// footprint's major axis (the longer of `ddx`, `ddy` measured in texels), centred on `coord`.
+fn along_major_axis(
+    image: &RefImage,
+    coord: [f64; 3],
+    ddx: [f64; 3],
+    ddy: [f64; 3],
+    n: usize,
+) -> impl Iterator<Item = [f64; 3]> {
+    let e = image.levels[0].0;
+    let len = |d: [f64; 3]| (0..image.dims).map(|a| (d[a] * f64::from(e[a])).powi(2)).sum::<f64>();
+    let major = if len(ddx) >= len(ddy) { ddx } else { ddy };
+    (0..n).map(move |i| {
+        let t = (i as f64 + 0.5) / n as f64 - 0.5;
+        std::array::from_fn(|a| coord[a] + t * major[a])
+    })
+}
+
+/// A per-channel range of filtered values, widened sample by sample.
+struct Range {
+    lo: [f64; 4],
+    hi: [f64; 4],
+}
+
+impl Range {
+    const EMPTY: Range = Range { lo: [f64::INFINITY; 4], hi: [f64::NEG_INFINITY; 4] };
+
+    fn widen(&mut self, v: [f64; 4]) {
+        for ((lo, hi), v) in self.lo.iter_mut().zip(&mut self.hi).zip(v) {
+            *lo = lo.min(v);
+            *hi = hi.max(v);
+        }
     }
 }
 

@@ -158,7 +158,7 @@ impl StagedUpload {
             })
             .collect();
         let started = self.started;
-        let staging = self.staging.raw;
+        let staging = &self.staging;
         let device = &self.device;
         device.submit_once(&format!("upload {}", image.desc.name), |cmd| {
             if started {
@@ -172,42 +172,13 @@ impl StagedUpload {
                     (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
                 );
             } else {
-                // Nothing has touched the new image: discard its contents and make the copy
-                // wait for nothing but the layout change.
-                image.barrier(
-                    cmd,
-                    image.full_range(),
-                    (vk::ImageLayout::UNDEFINED, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
-                    (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-                    (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
-                );
+                image.begin_copies(cmd);
             }
-            if !regions.is_empty() {
-                // SAFETY: the image is in TRANSFER_DST_OPTIMAL; each region lies inside its level
-                // (checked in write_rows) and inside the staging buffer.
-                unsafe {
-                    device.raw.cmd_copy_buffer_to_image(
-                        cmd,
-                        staging,
-                        image.raw,
-                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        &regions,
-                    )
-                };
-            }
+            // Each region lies inside its level (checked in write_rows) and inside the staging
+            // buffer.
+            image.copy_from_buffer(cmd, staging, &regions);
             if last {
-                // Fragment (and compute) shaders read the texture next: the copies' writes must
-                // be visible to their sampled reads.
-                image.barrier(
-                    cmd,
-                    image.full_range(),
-                    (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-                    (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
-                    (
-                        vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
-                        vk::AccessFlags2::SHADER_SAMPLED_READ,
-                    ),
-                );
+                image.copies_done_for_sampling(cmd);
             }
             Ok(())
         })?;

@@ -8,6 +8,7 @@ use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
 use crate::error::{Error, Result, VkContext};
+use crate::vulkan::buffer::Buffer;
 use crate::vulkan::device::Device;
 
 /// What to create.
@@ -256,6 +257,53 @@ impl Image {
         dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
     ) {
         image_barrier(&self.device, cmd, self.raw, range, (old, new), src, dst);
+    }
+
+    /// The barrier before the first copy into a new image: nothing has touched it, so its
+    /// contents are discarded (`UNDEFINED`) and the copy waits for nothing but the layout change.
+    pub fn begin_copies(&self, cmd: vk::CommandBuffer) {
+        self.barrier(
+            cmd,
+            self.full_range(),
+            (vk::ImageLayout::UNDEFINED, vk::ImageLayout::TRANSFER_DST_OPTIMAL),
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+        );
+    }
+
+    /// The barrier after the last copy into a texture: fragment (and compute) shaders read it
+    /// next, so the copies' writes must be visible to their sampled reads.
+    pub fn copies_done_for_sampling(&self, cmd: vk::CommandBuffer) {
+        self.barrier(
+            cmd,
+            self.full_range(),
+            (vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
+            (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+            (
+                vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                vk::AccessFlags2::SHADER_SAMPLED_READ,
+            ),
+        );
+    }
+
+    /// Copies `regions` of `staging` into the image, which is in `TRANSFER_DST_OPTIMAL`
+    /// (after [`Image::begin_copies`]). The callers (the texture uploads) check every region
+    /// against its level and the buffer before they get here; validation checks them again.
+    pub(crate) fn copy_from_buffer(&self, cmd: vk::CommandBuffer, staging: &Buffer, regions: &[vk::BufferImageCopy]) {
+        if regions.is_empty() {
+            return;
+        }
+        // SAFETY: `cmd` is recording, the image and buffer are live, the image is in
+        // TRANSFER_DST_OPTIMAL and the regions lie inside both (checked by the callers).
+        unsafe {
+            self.device.raw.cmd_copy_buffer_to_image(
+                cmd,
+                staging.raw,
+                self.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                regions,
+            )
+        };
     }
 }
 

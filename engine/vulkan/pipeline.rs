@@ -59,6 +59,9 @@ pub struct GraphicsDesc<'a> {
     pub color_format: vk::Format,
     /// Depth attachment format, if depth testing is on.
     pub depth_format: Option<vk::Format>,
+    /// With depth testing on: whether passing fragments write their depth (on by default;
+    /// off for something drawn first, under the rest, such as a panel grid's backdrop).
+    pub depth_write: bool,
     /// Primitive topology.
     pub topology: vk::PrimitiveTopology,
     /// Which faces to cull (front faces are counter-clockwise).
@@ -81,6 +84,7 @@ impl<'a> GraphicsDesc<'a> {
             push_constant_bytes: 0,
             color_format,
             depth_format: None,
+            depth_write: true,
             topology: vk::PrimitiveTopology::TRIANGLE_LIST,
             cull_mode: vk::CullModeFlags::NONE,
             alpha_blend: false,
@@ -138,7 +142,7 @@ impl GraphicsPipeline {
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_format.is_some())
-            .depth_write_enable(desc.depth_format.is_some())
+            .depth_write_enable(desc.depth_format.is_some() && desc.depth_write)
             .depth_compare_op(vk::CompareOp::LESS);
         let mut blend_attachment =
             vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
