@@ -41,6 +41,7 @@ use std::sync::Arc;
 use parvo::geometry::pan_zoom::PanZoom;
 use parvo::lesson::{self, save_png, CommonArgs, WindowArgs};
 use parvo::scene::{Frame, Key, Pointer, Scene, TargetDesc};
+use parvo::scenes::affine::AffinePush;
 use parvo::vulkan::commands::set_viewport;
 use parvo::vulkan::offscreen::Load;
 use parvo::vulkan::shaders;
@@ -75,15 +76,6 @@ struct Args {
     /// Address mode on both axes.
     #[arg(long, value_enum, default_value_t = Address::Clamp)]
     address: Address,
-}
-
-/// The push constants of `sample_affine.frag`: `coord = origin + dx·x + dy·y`.
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
-    origin: [f32; 4],
-    dx: [f32; 4],
-    dy: [f32; 4],
 }
 
 /// A small picture that shows blocks and blur well: a face on a checker.
@@ -150,7 +142,7 @@ impl Magnify {
             device,
             &GraphicsDesc {
                 set_layouts: &[set.layout],
-                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                push_constant_bytes: std::mem::size_of::<AffinePush>() as u32,
                 ..GraphicsDesc::new(
                     "magnification",
                     shaders::FULLSCREEN_TRIANGLE_VERT,
@@ -163,7 +155,7 @@ impl Magnify {
     }
 
     /// Binds, pushes `push` and draws the full-screen triangle, inside a pass.
-    fn draw(&self, cmd: vk::CommandBuffer, push: &Push) {
+    fn draw(&self, cmd: vk::CommandBuffer, push: &AffinePush) {
         self.pipeline.bind(cmd, Some(self.set.set));
         self.pipeline.push(cmd, push);
         parvo::vulkan::commands::draw(&self.device, cmd, 3);
@@ -183,7 +175,7 @@ fn render(
     let draw = Magnify::new(device, &tex, filter, address)?;
     // uv = gl_FragCoord / size: pixel centre (x + ½)/size, so u runs from 0 to 1 across.
     let s = 1.0 / size as f32;
-    let push = Push { origin: [0.0; 4], dx: [s, 0.0, 0.0, 0.0], dy: [0.0, s, 0.0, 0.0] };
+    let push = AffinePush { origin: [0.0; 4], dx: [s, 0.0, 0.0, 0.0], dy: [0.0, s, 0.0, 0.0] };
     let target = OffscreenTarget::new(device, "lesson 05 target", size, size, FORMAT, false)?;
     target.render("magnify", [0.0; 4], |cmd| {
         draw.draw(cmd, &push);
@@ -274,13 +266,13 @@ impl MagnifyScene {
 
     /// The push constants for the half that starts at pixel `x0`: the pixel's coordinate in
     /// the half (0…1), through the pan/zoom view, as `origin + dx·x + dy·y`.
-    fn push(&self, x0: u32) -> Push {
+    fn push(&self, x0: u32) -> AffinePush {
         // uv = centre + (q − ½) / zoom with q = ((x − x0) / w, y / h), written out as affine.
         let (w, h) = (f64::from(self.half()), f64::from(self.size.1));
         let (c, z) = (self.view.centre, self.view.zoom);
         let u0 = c.x - (f64::from(x0) / w + 0.5) / z;
         let v0 = c.y - 0.5 / z;
-        Push {
+        AffinePush {
             origin: [u0 as f32, v0 as f32, 0.0, 0.0],
             dx: [(1.0 / (w * z)) as f32, 0.0, 0.0, 0.0],
             dy: [0.0, (1.0 / (h * z)) as f32, 0.0, 0.0],

@@ -22,6 +22,7 @@
 use std::sync::Arc;
 
 use parvo::measure::screenshot::{assert_clean, lavapipe};
+use parvo::scenes::affine::AffinePush;
 use parvo::texture::mip_chain::{level_count, FilterMode, MipChain};
 use parvo::texture::reference_sampler::{RefImage, ReferenceSampler};
 use parvo::vulkan::shaders;
@@ -30,14 +31,6 @@ use parvo::{OffscreenTarget, Sampler, SamplerDesc};
 
 /// Target size: 64×64 pixels is 4096 checked samples per case and a few ms on lavapipe.
 const SIZE: u32 = 64;
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
-    origin: [f32; 4],
-    dx: [f32; 4],
-    dy: [f32; 4],
-}
 
 /// Deterministic 8-bit noise (the same hash as lesson 01), `count` RGBA texels.
 fn noise(count: u32, seed: u32) -> Vec<u8> {
@@ -115,7 +108,7 @@ fn render_case(
     let sampler = Sampler::new(device, case.name, case.desc).unwrap();
     let set = DescriptorSet::new(device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
     let v4 = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
-    let push = Push { origin: v4(case.origin), dx: v4(case.dx), dy: v4(case.dy) };
+    let push = AffinePush { origin: v4(case.origin), dx: v4(case.dx), dy: v4(case.dy) };
     target
         .render(case.name, [0.0; 4], |cmd| {
             pipeline.bind(cmd, Some(set.set));
@@ -180,7 +173,7 @@ fn pipeline_with(
         device,
         &GraphicsDesc {
             set_layouts: &[set.layout],
-            push_constant_bytes: std::mem::size_of::<Push>() as u32,
+            push_constant_bytes: std::mem::size_of::<AffinePush>() as u32,
             ..GraphicsDesc::new("sample affine", shaders::FULLSCREEN_TRIANGLE_VERT, frag, target.color.desc.format)
         },
     )
@@ -376,7 +369,7 @@ fn shader_anisotropy_matches_the_anisotropic_reference() {
             let sampler = Sampler::new(&device, case.name, case.desc).unwrap();
             let set =
                 DescriptorSet::new(&device, case.name, &[Binding::fragment_texture(&tex.image, &sampler)]).unwrap();
-            let push = Push {
+            let push = AffinePush {
                 origin: [case.origin[0], case.origin[1], 0.0, max as f32],
                 dx: [dx[0], dx[1], 0.0, 0.0],
                 dy: [dy[0], dy[1], 0.0, 0.0],

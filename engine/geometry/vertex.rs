@@ -20,8 +20,9 @@
 //! The sphere ([`crate::geometry::sphere::SphereMesh`]), OBJ meshes on the GPU
 //! ([`crate::mesh_obj::gpu_mesh::GpuMesh`]) and the textured quad
 //! ([`crate::scenes::textured_quad::QuadVertex`]) all describe their vertices this way.
-//! Lessons 01 and 02 write their own vertex struct and descriptions by hand on purpose:
-//! there the layout is the topic.
+//! So do lesson 02's projections, Task #6's tangent-frame lines and the window's text overlay.
+//! Lesson 01 writes its own vertex struct and descriptions by hand on purpose: there the
+//! layout is the topic.
 
 use ash::vk;
 
@@ -38,15 +39,19 @@ pub enum Attribute {
     Uv,
     /// Tangent and handedness sign (x, y, z, w = ±1), `vec4`, as MikkTSpace gives it.
     Tangent,
+    /// A line's or a glyph's linear RGB colour, `vec3` (Task #6's tangent-frame lines).
+    Colour,
+    /// Linear RGBA colour, `vec4` (the window's text overlay).
+    Rgba,
 }
 
 impl Attribute {
     /// Number of floats.
     pub const fn floats(self) -> u32 {
         match self {
-            Attribute::Position | Attribute::Normal => 3,
+            Attribute::Position | Attribute::Normal | Attribute::Colour => 3,
             Attribute::Position2d | Attribute::Uv => 2,
-            Attribute::Tangent => 4,
+            Attribute::Tangent | Attribute::Rgba => 4,
         }
     }
 
@@ -77,6 +82,15 @@ impl VertexLayout {
         VertexLayout::new(&[Attribute::Position, Attribute::Normal, Attribute::Uv, Attribute::Tangent]);
     /// A 2D quad: clip-space position and texture coordinate.
     pub const QUAD: VertexLayout = VertexLayout::new(&[Attribute::Position2d, Attribute::Uv]);
+    /// Position alone: a shader that makes everything else from it (lesson 02's per-pixel
+    /// spherical UVs).
+    pub const POSITION: VertexLayout = VertexLayout::new(&[Attribute::Position]);
+    /// Position and texture coordinate, unlit (lesson 02's CPU projections).
+    pub const POSITION_UV: VertexLayout = VertexLayout::new(&[Attribute::Position, Attribute::Uv]);
+    /// Position and colour: coloured lines (Task #6's T, B, N).
+    pub const POSITION_COLOUR: VertexLayout = VertexLayout::new(&[Attribute::Position, Attribute::Colour]);
+    /// A 2D quad with a colour per vertex: the window's text overlay.
+    pub const QUAD_RGBA: VertexLayout = VertexLayout::new(&[Attribute::Position2d, Attribute::Uv, Attribute::Rgba]);
 
     /// A layout of `attributes`, in shader-location order.
     pub const fn new(attributes: &'static [Attribute]) -> Self {

@@ -16,13 +16,18 @@ use crate::vulkan::pipeline::{GraphicsDesc, GraphicsPipeline};
 use crate::vulkan::sampler::{Sampler, SamplerDesc};
 use crate::vulkan::shaders;
 
-/// The push constants of `sample_affine.frag`.
+/// The push constants of `sample_affine.frag`: texture coordinate `origin + dx·x + dy·y` at
+/// pixel `(x, y)` (pixel centres at `+0.5`). Each is a `vec4` in the shader (std430 pads a
+/// `vec3` to 16 bytes anyway); `.xy` is used for 2D textures, `.xyz` for 3D.
 #[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
-    origin: [f32; 4],
-    dx: [f32; 4],
-    dy: [f32; 4],
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct AffinePush {
+    /// The coordinate at pixel (0, 0)'s corner.
+    pub origin: [f32; 4],
+    /// The change of the coordinate per pixel to the right (`dFdx`).
+    pub dx: [f32; 4],
+    /// The change per pixel down (`dFdy`).
+    pub dy: [f32; 4],
 }
 
 /// One 2D texture drawn through any sampler at any affine scale, into a target of the
@@ -49,7 +54,7 @@ impl AffineSampler {
             device,
             &GraphicsDesc {
                 set_layouts: &[layout_set.layout],
-                push_constant_bytes: std::mem::size_of::<Push>() as u32,
+                push_constant_bytes: std::mem::size_of::<AffinePush>() as u32,
                 ..GraphicsDesc::new("affine", shaders::FULLSCREEN_TRIANGLE_VERT, shaders::SAMPLE_AFFINE_FRAG_D2, format)
             },
         )?;
@@ -69,7 +74,7 @@ impl AffineSampler {
         let set = DescriptorSet::new(&self.device, "affine set", &[Binding::fragment_texture(&self.texture, sampler)])?;
         let e = self.texture.desc.extent;
         let (du, dv) = (texels_per_pixel / f64::from(e.width), texels_per_pixel / f64::from(e.height));
-        let push = Push {
+        let push = AffinePush {
             origin: [origin[0] as f32, origin[1] as f32, 0.0, 0.0],
             dx: [du as f32, 0.0, 0.0, 0.0],
             dy: [0.0, dv as f32, 0.0, 0.0],

@@ -25,6 +25,7 @@ use crate::error::Result;
 use crate::geometry::camera::Camera;
 use crate::geometry::icosphere::Icosphere;
 use crate::geometry::uv_projection::{project_all, split_seam, Projection};
+use crate::geometry::vertex::VertexLayout;
 use crate::texture::{self, mip_chain::FilterMode};
 use crate::vulkan::buffer::Buffer;
 use crate::vulkan::commands::draw_indexed;
@@ -228,25 +229,9 @@ impl ProjectionPass {
             &[Binding::Texture { image: level_image.clone(), sampler: nearest.clone(), stages: frag }],
         )?;
 
-        let pos_uv_bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<[f32; 5]>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let pos_uv = [
-            vk::VertexInputAttributeDescription {
-                location: 0,
-                binding: 0,
-                format: vk::Format::R32G32B32_SFLOAT,
-                offset: 0,
-            },
-            vk::VertexInputAttributeDescription {
-                location: 1,
-                binding: 0,
-                format: vk::Format::R32G32_SFLOAT,
-                offset: 12,
-            },
-        ];
+        // The CPU-projected meshes: position and uv, interleaved ([f32; 5] per vertex).
+        let (pos_uv_bindings, pos_uv) =
+            (VertexLayout::POSITION_UV.bindings(), VertexLayout::POSITION_UV.descriptions());
         let base = |name, vs, fs| GraphicsDesc {
             set_layouts: std::slice::from_ref(&grid_set.layout),
             push_constant_bytes: std::mem::size_of::<Push>() as u32,
@@ -263,12 +248,7 @@ impl ProjectionPass {
             },
         )?;
         // The per-pixel path reads only the position: no uv attribute at all.
-        let pos_bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<[f32; 3]>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let pos = [pos_uv[0]];
+        let (pos_bindings, pos) = (VertexLayout::POSITION.bindings(), VertexLayout::POSITION.descriptions());
         let per_pixel = PerPixel::ALL
             .iter()
             .map(|v| {

@@ -21,6 +21,7 @@ use glam::{DVec3, Mat4, Vec3};
 
 use crate::error::Result;
 use crate::geometry::sphere;
+use crate::geometry::vertex::VertexLayout;
 use crate::scenes::earth::{EarthPass, EarthTextures, EarthView, Output, STAGE_A_LOOK};
 use crate::shading::tangent_frames::TangentFrame;
 use crate::vulkan::buffer::Buffer;
@@ -134,25 +135,10 @@ fn draw_with_lines(
     lines: &[LineVertex],
 ) -> Result<image::RgbaImage> {
     let format = sphere.format;
-    let bindings = [vk::VertexInputBindingDescription {
-        binding: 0,
-        stride: std::mem::size_of::<LineVertex>() as u32,
-        input_rate: vk::VertexInputRate::VERTEX,
-    }];
-    let attributes = [
-        vk::VertexInputAttributeDescription {
-            location: 0,
-            binding: 0,
-            format: vk::Format::R32G32B32_SFLOAT,
-            offset: 0,
-        },
-        vk::VertexInputAttributeDescription {
-            location: 1,
-            binding: 0,
-            format: vk::Format::R32G32B32_SFLOAT,
-            offset: 12,
-        },
-    ];
+    let layout = VertexLayout::POSITION_COLOUR;
+    // The Rust struct and the layout must agree byte for byte.
+    debug_assert_eq!(layout.stride() as usize, std::mem::size_of::<LineVertex>());
+    let (bindings, attributes) = (layout.bindings(), layout.descriptions());
     let pipeline = GraphicsPipeline::new(
         device,
         &GraphicsDesc {

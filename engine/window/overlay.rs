@@ -16,6 +16,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::Result;
+use crate::geometry::vertex::VertexLayout;
 use crate::text::font_atlas::FontAtlas;
 use crate::texture;
 use crate::vulkan::buffer::{Buffer, MemoryLocation};
@@ -89,18 +90,10 @@ impl Overlay {
         // glyph bleeds in at a rectangle's edge.
         let sampler = Sampler::new(device, "font atlas", SamplerDesc::NEAREST)?;
         let set = DescriptorSet::new(device, "overlay", &[Binding::fragment_texture(&texture, &sampler)])?;
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<OverlayVertex>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let attribute =
-            |location, format, offset| vk::VertexInputAttributeDescription { location, binding: 0, format, offset };
-        let attributes = [
-            attribute(0, vk::Format::R32G32_SFLOAT, 0),
-            attribute(1, vk::Format::R32G32_SFLOAT, 8),
-            attribute(2, vk::Format::R32G32B32A32_SFLOAT, 16),
-        ];
+        let layout = VertexLayout::QUAD_RGBA;
+        // The Rust struct and the layout must agree byte for byte.
+        debug_assert_eq!(layout.stride() as usize, std::mem::size_of::<OverlayVertex>());
+        let (bindings, attributes) = (layout.bindings(), layout.descriptions());
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
