@@ -259,12 +259,10 @@ impl Plane {
         let layout = VertexLayout::POSITION_NORMAL_UV_TANGENT;
         // The Rust struct and the layout must agree byte for byte.
         debug_assert_eq!(layout.stride() as usize, std::mem::size_of::<PlaneVertex>());
-        let (bindings, attributes) = (layout.bindings(), layout.descriptions());
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
+                vertex_layout: Some(layout),
                 set_layouts: &[set.layout],
                 push_constant_bytes: std::mem::size_of::<Push>() as u32,
                 ..GraphicsDesc::new(

@@ -315,13 +315,10 @@ impl MeshDraw {
                 continue;
             }
             let Some(first) = materials.first() else { continue };
-            let bindings = mesh.layout.bindings();
-            let attributes = mesh.layout.descriptions();
             let set_layouts = [first.set.layout];
             let vert = if mesh.has_uvs() { shaders::MESH_VERT_UV } else { shaders::MESH_VERT_NOUV };
             let desc = GraphicsDesc {
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
+                vertex_layout: Some(mesh.layout),
                 set_layouts: &set_layouts,
                 push_constant_bytes: std::mem::size_of::<Push>() as u32,
                 depth_format: Some(OffscreenTarget::DEPTH_FORMAT),

@@ -229,9 +229,6 @@ impl ProjectionPass {
             &[Binding::Texture { image: level_image.clone(), sampler: nearest.clone(), stages: frag }],
         )?;
 
-        // The CPU-projected meshes: position and uv, interleaved ([f32; 5] per vertex).
-        let (pos_uv_bindings, pos_uv) =
-            (VertexLayout::POSITION_UV.bindings(), VertexLayout::POSITION_UV.descriptions());
         let base = |name, vs, fs| GraphicsDesc {
             set_layouts: std::slice::from_ref(&grid_set.layout),
             push_constant_bytes: std::mem::size_of::<Push>() as u32,
@@ -242,21 +239,19 @@ impl ProjectionPass {
         let mesh_pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
-                vertex_bindings: &pos_uv_bindings,
-                vertex_attributes: &pos_uv,
+                // The CPU-projected meshes: position and uv, interleaved ([f32; 5] per vertex).
+                vertex_layout: Some(VertexLayout::POSITION_UV),
                 ..base("mesh with CPU uvs", shaders::MESH_UV_VERT, shaders::MESH_UV_FRAG)
             },
         )?;
         // The per-pixel path reads only the position: no uv attribute at all.
-        let (pos_bindings, pos) = (VertexLayout::POSITION.bindings(), VertexLayout::POSITION.descriptions());
         let per_pixel = PerPixel::ALL
             .iter()
             .map(|v| {
                 GraphicsPipeline::new(
                     device,
                     &GraphicsDesc {
-                        vertex_bindings: &pos_bindings,
-                        vertex_attributes: &pos,
+                        vertex_layout: Some(VertexLayout::POSITION),
                         ..base("per-pixel spherical uv", shaders::SPHERE_PROJECTED_VERT, v.shader())
                     },
                 )

@@ -71,14 +71,11 @@ impl SpherePass {
             bindings.push(Binding::fragment_texture(image, sampler));
         }
         let set = DescriptorSet::new(device, name, &bindings)?;
-        let vertex_bindings = mesh.layout.bindings();
-        let vertex_attributes = mesh.layout.descriptions();
         let set_layouts = [set.layout];
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
-                vertex_bindings: &vertex_bindings,
-                vertex_attributes: &vertex_attributes,
+                vertex_layout: Some(mesh.layout),
                 set_layouts: &set_layouts,
                 cull_mode: vk::CullModeFlags::BACK,
                 ..GraphicsDesc::new(name, vert, frag, color_format)

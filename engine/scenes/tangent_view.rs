@@ -135,15 +135,12 @@ fn draw_with_lines(
     lines: &[LineVertex],
 ) -> Result<image::RgbaImage> {
     let format = sphere.format;
-    let layout = VertexLayout::POSITION_COLOUR;
     // The Rust struct and the layout must agree byte for byte.
-    debug_assert_eq!(layout.stride() as usize, std::mem::size_of::<LineVertex>());
-    let (bindings, attributes) = (layout.bindings(), layout.descriptions());
+    debug_assert_eq!(VertexLayout::POSITION_COLOUR.stride() as usize, std::mem::size_of::<LineVertex>());
     let pipeline = GraphicsPipeline::new(
         device,
         &GraphicsDesc {
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
+            vertex_layout: Some(VertexLayout::POSITION_COLOUR),
             push_constant_bytes: std::mem::size_of::<Mat4>() as u32,
             topology: vk::PrimitiveTopology::LINE_LIST,
             ..GraphicsDesc::new("tangent frame lines", shaders::FRAME_LINES_VERT, shaders::FRAME_LINES_FRAG, format)

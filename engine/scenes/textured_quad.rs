@@ -58,13 +58,10 @@ fn quad_pipeline(
     layout: vk::DescriptorSetLayout,
     format: vk::Format,
 ) -> Result<GraphicsPipeline> {
-    let vertex = VertexLayout::QUAD;
-    let (bindings, attributes) = (vertex.bindings(), vertex.descriptions());
     GraphicsPipeline::new(
         device,
         &GraphicsDesc {
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
+            vertex_layout: Some(VertexLayout::QUAD),
             set_layouts: &[layout],
             push_constant_bytes: std::mem::size_of::<Push>() as u32,
             ..GraphicsDesc::new("textured quad", shaders::TEXTURE_QUAD_VERT, shaders::TEXTURE_QUAD_FRAG, format)

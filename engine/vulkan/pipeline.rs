@@ -8,6 +8,7 @@ use std::sync::Arc;
 use ash::vk;
 
 use crate::error::{Result, VkContext};
+use crate::geometry::vertex::VertexLayout;
 use crate::vulkan::device::Device;
 
 /// Creates a shader module from embedded SPIR-V words (see `parvo::vulkan::shaders`).
@@ -47,9 +48,14 @@ pub struct GraphicsDesc<'a> {
     pub vert: &'a [u32],
     /// Fragment shader SPIR-V.
     pub frag: &'a [u32],
-    /// Vertex buffer bindings (empty for full-screen triangles made in the shader).
+    /// The vertex buffer's layout, one of the engine's ([`VertexLayout`]): the pipeline
+    /// reads its bindings and attribute descriptions from it. `None`: no vertex buffer
+    /// (full-screen triangles made in the shader), or the two fields below written by hand.
+    pub vertex_layout: Option<VertexLayout>,
+    /// Vertex buffer bindings written by hand (lesson 01, where the layout is the topic);
+    /// empty when `vertex_layout` says it.
     pub vertex_bindings: &'a [vk::VertexInputBindingDescription],
-    /// Vertex attributes: only those the shader reads.
+    /// Vertex attributes written by hand: only those the shader reads.
     pub vertex_attributes: &'a [vk::VertexInputAttributeDescription],
     /// Descriptor set layouts, set 0 first.
     pub set_layouts: &'a [vk::DescriptorSetLayout],
@@ -78,6 +84,7 @@ impl<'a> GraphicsDesc<'a> {
             name,
             vert,
             frag,
+            vertex_layout: None,
             vertex_bindings: &[],
             vertex_attributes: &[],
             set_layouts: &[],
@@ -128,9 +135,14 @@ impl GraphicsPipeline {
                 .module(frag)
                 .name(c"main"),
         ];
+        // The engine's layout, or the hand-written descriptions (never both: the layout wins
+        // only where no binding was written by hand, which debug builds check).
+        debug_assert!(desc.vertex_layout.is_none() || desc.vertex_bindings.is_empty(), "{name}: two vertex layouts");
+        let layout_bindings = desc.vertex_layout.map(|l| l.bindings());
+        let layout_attributes = desc.vertex_layout.map(|l| l.descriptions());
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(desc.vertex_bindings)
-            .vertex_attribute_descriptions(desc.vertex_attributes);
+            .vertex_binding_descriptions(layout_bindings.as_ref().map_or(desc.vertex_bindings, |b| &b[..]))
+            .vertex_attribute_descriptions(layout_attributes.as_deref().unwrap_or(desc.vertex_attributes));
         let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()

@@ -90,15 +90,12 @@ impl Overlay {
         // glyph bleeds in at a rectangle's edge.
         let sampler = Sampler::new(device, "font atlas", SamplerDesc::NEAREST)?;
         let set = DescriptorSet::new(device, "overlay", &[Binding::fragment_texture(&texture, &sampler)])?;
-        let layout = VertexLayout::QUAD_RGBA;
         // The Rust struct and the layout must agree byte for byte.
-        debug_assert_eq!(layout.stride() as usize, std::mem::size_of::<OverlayVertex>());
-        let (bindings, attributes) = (layout.bindings(), layout.descriptions());
+        debug_assert_eq!(VertexLayout::QUAD_RGBA.stride() as usize, std::mem::size_of::<OverlayVertex>());
         let pipeline = GraphicsPipeline::new(
             device,
             &GraphicsDesc {
-                vertex_bindings: &bindings,
-                vertex_attributes: &attributes,
+                vertex_layout: Some(VertexLayout::QUAD_RGBA),
                 set_layouts: &[set.layout],
                 push_constant_bytes: std::mem::size_of::<Push>() as u32,
                 alpha_blend: true,

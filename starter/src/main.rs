@@ -14,6 +14,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use parvo::geometry::vertex::VertexLayout;
 use parvo::vulkan::commands::draw_indexed;
 use parvo::{lesson, texture, vk, Binding, Buffer, DescriptorSet, Device, DeviceConfig, Error};
 use parvo::{GraphicsDesc, GraphicsPipeline, OffscreenTarget, Result, Sampler, SamplerDesc};
@@ -68,21 +69,13 @@ fn run() -> Result<()> {
     let vertices = Buffer::with_data(&device, "quad vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &QUAD)?;
     let indices = Buffer::with_data(&device, "quad indices", vk::BufferUsageFlags::INDEX_BUFFER, &INDICES)?;
 
-    // The vertex layout says where the shader's inputs are in a `Vertex`.
-    let bindings = [vk::VertexInputBindingDescription {
-        binding: 0,
-        stride: std::mem::size_of::<Vertex>() as u32,
-        input_rate: vk::VertexInputRate::VERTEX,
-    }];
-    let attributes = [
-        vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 0 },
-        vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 8 },
-    ];
+    // The vertex layout says where the shader's inputs are in a `Vertex`: the engine's QUAD
+    // layout is location 0 = position (2 floats), location 1 = uv (2 floats), 16 bytes apart.
+    debug_assert_eq!(VertexLayout::QUAD.stride() as usize, std::mem::size_of::<Vertex>());
     let pipeline = GraphicsPipeline::new(
         &device,
         &GraphicsDesc {
-            vertex_bindings: &bindings,
-            vertex_attributes: &attributes,
+            vertex_layout: Some(VertexLayout::QUAD),
             set_layouts: &[set.layout],
             ..GraphicsDesc::new("starter quad", shaders::QUAD_VERT, shaders::QUAD_FRAG, format)
         },
