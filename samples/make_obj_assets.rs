@@ -315,14 +315,7 @@ fn cube_obj() -> String {
         vt(&mut s, uv);
     }
     // Positions are numbered by bits: x = bit 0, y = bit 1, z = bit 2 (1-based in the file).
-    let faces: [([f32; 3], [usize; 4]); 6] = [
-        ([1.0, 0.0, 0.0], [2, 4, 8, 6]),
-        ([-1.0, 0.0, 0.0], [1, 5, 7, 3]),
-        ([0.0, 1.0, 0.0], [3, 7, 8, 4]),
-        ([0.0, -1.0, 0.0], [1, 2, 6, 5]),
-        ([0.0, 0.0, 1.0], [5, 6, 8, 7]),
-        ([0.0, 0.0, -1.0], [1, 3, 4, 2]),
-    ];
+    let faces = CUBE_FACES;
     for (n, _) in &faces {
         v3(&mut s, "vn", *n);
     }
