@@ -119,7 +119,8 @@ fn picture_size(index: usize, panel: u32) -> Result<(u32, u32)> {
     Ok(GridLayout::new(labels.len(), columns, (panel, panel))?.size())
 }
 
-/// Behind the spheres, in every panel's place of the picture's backdrop: a dark blue-grey.
+/// Behind the spheres, in every panel's place of the picture's backdrop: a dark blue-grey,
+/// (0.1, 0.1, 0.12) as 8-bit UNORM bytes (the target is UNORM, so they arrive unchanged).
 fn sky(width: u32, height: u32) -> image::RgbaImage {
     image::RgbaImage::from_pixel(width, height, image::Rgba([26, 26, 31, 255]))
 }
