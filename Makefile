@@ -71,15 +71,21 @@ lint:
 # is about 40 % less CPU time.) Then the fuzz target is built (not run: running it needs
 # nightly) on the debug build's dependencies, and gpu-check compares lavapipe with its own
 # references, which must pass.
+# The debug pass compiles the dependencies unoptimised: it checks parvo's own code (opt-level 1,
+# overflow checks and debug assertions on, as `cargo test` without --release), and its inputs
+# are small. That halves its build (2.6 to 1.5 min on 2 cores; the fuzz build 53 to 26 s). A
+# plain `cargo run` keeps the optimised dependencies of the dev profile in Cargo.toml.
+DEBUG_PASS := --config 'profile.dev.package."*".opt-level=0'
+
 test: deps lint
 	# The lesson programs themselves: tests that run them (best practices) need them built, and
 	# `cargo test` builds only the test harness of an example whose tests sit in its file.
 	$(CARGO) build --release --examples
 	$(CARGO) test --release --workspace
-	$(CARGO) test --no-default-features --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
+	$(CARGO) test $(DEBUG_PASS) --no-default-features --test mesh_obj --test mesh_obj_robustness --test tobj_gaps
 	@# --locked: fuzz/Cargo.lock must be current. After a dependency change in parvo, refresh it
 	@# with `cp Cargo.lock fuzz/Cargo.lock && cargo build --manifest-path fuzz/Cargo.toml`.
-	CARGO_TARGET_DIR="$(TARGET_DIR)" $(CARGO) build --locked --manifest-path fuzz/Cargo.toml
+	CARGO_TARGET_DIR="$(TARGET_DIR)" $(CARGO) build $(DEBUG_PASS) --locked --manifest-path fuzz/Cargo.toml
 	$(RUN) gpu_check -- --device lavapipe --out "$(TARGET_DIR)/tmp/gpu-check-lavapipe"
 
 report: build
