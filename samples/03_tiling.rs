@@ -60,8 +60,7 @@ use parvo::scene::{render_headless, Frame, Key, Pointer, Scene, TargetDesc};
 use parvo::scenes::panel_grid::{plain_background, PanelGrid};
 use parvo::scenes::textured_quad::QuadPass;
 use parvo::scenes::uv_precision::{PrecisionScene, FRACTION, PRECISION_SIZE};
-use parvo::text::label::GridLayout;
-use parvo::text::label::{captioned, labelled_grid};
+use parvo::text::label::{captioned, labelled_grid, GridLayout};
 use parvo::vulkan::offscreen::Load;
 use parvo::{texture, vk, DescriptorSet, Device, Image, Result, Sampler, SamplerDesc};
 
