@@ -39,7 +39,7 @@ pub enum Attribute {
     Uv,
     /// Tangent and handedness sign (x, y, z, w = ±1), `vec4`, as MikkTSpace gives it.
     Tangent,
-    /// A line's or a glyph's linear RGB colour, `vec3` (Task #6's tangent-frame lines).
+    /// Linear RGB colour, `vec3` (Task #6's tangent-frame lines).
     Colour,
     /// Linear RGBA colour, `vec4` (the window's text overlay).
     Rgba,

@@ -21,7 +21,7 @@ use crate::scene::{Pointer, TargetDesc};
 use crate::text::label::GridLayout;
 use crate::texture;
 use crate::texture::mip_chain::srgb_to_linear;
-use crate::vulkan::commands::{draw, set_viewport};
+use crate::vulkan::commands::{draw, set_viewport_and_scissor};
 use crate::vulkan::descriptors::{Binding, DescriptorSet};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Load, OffscreenTarget};
@@ -170,17 +170,48 @@ impl PanelGrid {
             return target.record_pass(cmd, clear, |_| Ok(()));
         };
         let (w, h) = backdrop.layout.size();
+        // Each rectangle's scissor is clipped to the target: a window smaller than the smallest
+        // grid (one pixel per panel) still gets that grid, which then overflows it.
+        let size = target.size();
+        let set = |cmd, rect: vk::Rect2D| set_viewport_and_scissor(&self.device, cmd, rect, clip(rect, size));
         target.record_pass(cmd, clear, |cmd| {
             // The backdrop's own size, not the target's: every fetch lands inside the texture.
-            let whole = vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: w, height: h } };
-            set_viewport(&self.device, cmd, whole);
+            set(cmd, vk::Rect2D { offset: vk::Offset2D::default(), extent: vk::Extent2D { width: w, height: h } });
             self.pipeline.bind(cmd, Some(backdrop.set.set));
             draw(&self.device, cmd, 3);
             for index in 0..backdrop.layout.count {
-                set_viewport(&self.device, cmd, self.viewport(index));
+                set(cmd, self.viewport(index));
                 panel(cmd, index)?;
             }
             Ok(())
         })
+    }
+}
+
+/// The part of `rect` inside a target of `size` (empty, at the nearest edge, when none is).
+fn clip(rect: vk::Rect2D, (width, height): (u32, u32)) -> vk::Rect2D {
+    let span = |start: i32, len: u32, limit: u32| {
+        let (lo, hi) = (i64::from(start), i64::from(start) + i64::from(len));
+        let lo = lo.clamp(0, i64::from(limit));
+        (lo as u32, (hi.clamp(lo, i64::from(limit)) - lo) as u32)
+    };
+    let ((x, w), (y, h)) =
+        (span(rect.offset.x, rect.extent.width, width), span(rect.offset.y, rect.extent.height, height));
+    vk::Rect2D { offset: vk::Offset2D { x: x as i32, y: y as i32 }, extent: vk::Extent2D { width: w, height: h } }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clip;
+    use ash::vk;
+
+    #[test]
+    fn scissors_stay_inside_the_target() {
+        let r = |x, y, w, h| vk::Rect2D { offset: vk::Offset2D { x, y }, extent: vk::Extent2D { width: w, height: h } };
+        assert_eq!(clip(r(4, 4, 10, 10), (100, 100)), r(4, 4, 10, 10), "inside: unchanged");
+        assert_eq!(clip(r(90, 95, 20, 20), (100, 100)), r(90, 95, 10, 5), "across the corner: cut");
+        let outside = clip(r(120, 4, 10, 10), (100, 100));
+        assert_eq!((outside.extent.width, outside.offset.x), (0, 100), "outside: empty, at the edge");
+        assert_eq!(clip(r(-5, 0, 10, 10), (100, 100)), r(0, 0, 5, 10), "left of the target: cut");
     }
 }

@@ -1,4 +1,4 @@
-//! Labels inside pictures: a caption band over each panel of a lesson's multi-panel picture,
+//! Labels inside pictures: a caption band above each panel of a lesson's multi-panel picture,
 //! or a few lines in a dark box over a single image, drawn on the CPU from the font atlas.
 //!
 //! The README shows the lessons' PNGs; without labels a student has to count panels against
@@ -83,7 +83,7 @@ pub fn labelled_grid(panels: &[(&image::RgbaImage, &str)], columns: usize) -> Re
 
 /// Where [`labelled_grid`] puts its panels: `count` panels of `panel` pixels, `columns` wide,
 /// each under a caption band of one line, with the grid's gaps between and around the cells.
-/// A scene that draws a labelled picture live (lessons 08 to 10 in a window) draws each panel
+/// A scene that draws a labelled picture live (lessons 02 to 04 and 08 to 10) draws each panel
 /// into [`GridLayout::panel_rect`], over a backdrop made by [`GridLayout::backdrop`]: the
 /// same pixels as [`labelled_grid`] of the same panels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -61,6 +61,12 @@ pub fn memory_barrier(
 /// Sets the viewport and scissor to the rectangle `area` of the target (inside a render pass):
 /// several panels of one picture drawn side by side in one pass.
 pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, area: vk::Rect2D) {
+    set_viewport_and_scissor(device, cmd, area, area);
+}
+
+/// Sets the viewport to `area` and the scissor to `scissor` (a part of it that lies inside
+/// the target: Vulkan leaves drawing outside the render area undefined).
+pub fn set_viewport_and_scissor(device: &Device, cmd: vk::CommandBuffer, area: vk::Rect2D, scissor: vk::Rect2D) {
     let viewport = vk::Viewport {
         x: area.offset.x as f32,
         y: area.offset.y as f32,
@@ -72,7 +78,7 @@ pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, area: vk::Rect2D) {
     // SAFETY: `cmd` is recording; viewport and scissor are dynamic in every parvo pipeline.
     unsafe {
         device.raw.cmd_set_viewport(cmd, 0, &[viewport]);
-        device.raw.cmd_set_scissor(cmd, 0, &[area]);
+        device.raw.cmd_set_scissor(cmd, 0, &[scissor]);
     }
 }
 

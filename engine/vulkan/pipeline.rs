@@ -135,9 +135,12 @@ impl GraphicsPipeline {
                 .module(frag)
                 .name(c"main"),
         ];
-        // The engine's layout, or the hand-written descriptions (never both: the layout wins
-        // only where no binding was written by hand, which debug builds check).
-        debug_assert!(desc.vertex_layout.is_none() || desc.vertex_bindings.is_empty(), "{name}: two vertex layouts");
+        // The engine's layout, or the hand-written descriptions, never both: a layout replaces
+        // both hand-written fields, so debug builds check that they are empty.
+        debug_assert!(
+            desc.vertex_layout.is_none() || (desc.vertex_bindings.is_empty() && desc.vertex_attributes.is_empty()),
+            "{name}: a vertex layout and hand-written vertex descriptions"
+        );
         let layout_bindings = desc.vertex_layout.map(|l| l.bindings());
         let layout_attributes = desc.vertex_layout.map(|l| l.descriptions());
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
