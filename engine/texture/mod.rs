@@ -135,8 +135,7 @@ pub fn upload(device: &Arc<Device>, mut desc: ImageDesc, levels: &[&[u8]]) -> Re
                     .image_extent(image.level_extent(i as u32))
             })
             .collect();
-        // Each region was size-checked above.
-        image.copy_from_buffer(cmd, &staging, &regions);
+        image.copy_from_buffer(cmd, &staging, &regions)?;
         if complete {
             image.copies_done_for_sampling(cmd);
         }

@@ -174,9 +174,7 @@ impl StagedUpload {
             } else {
                 image.begin_copies(cmd);
             }
-            // Each region lies inside its level (checked in write_rows) and inside the staging
-            // buffer.
-            image.copy_from_buffer(cmd, staging, &regions);
+            image.copy_from_buffer(cmd, staging, &regions)?;
             if last {
                 image.copies_done_for_sampling(cmd);
             }

@@ -286,15 +286,50 @@ impl Image {
         );
     }
 
-    /// Copies `regions` of `staging` into the image, which is in `TRANSFER_DST_OPTIMAL`
-    /// (after [`Image::begin_copies`]). The callers (the texture uploads) check every region
-    /// against its level and the buffer before they get here; validation checks them again.
-    pub(crate) fn copy_from_buffer(&self, cmd: vk::CommandBuffer, staging: &Buffer, regions: &[vk::BufferImageCopy]) {
+    /// Copies `regions` of `staging` (rows tightly packed) into the image, which is in
+    /// `TRANSFER_DST_OPTIMAL` (after [`Image::begin_copies`]). Each region is checked first:
+    /// it must lie inside its mip level and layers, and its bytes inside the buffer, so a wrong
+    /// size from a caller is an error here, never a read or write out of bounds on the GPU.
+    pub(crate) fn copy_from_buffer(
+        &self,
+        cmd: vk::CommandBuffer,
+        staging: &Buffer,
+        regions: &[vk::BufferImageCopy],
+    ) -> Result<()> {
+        let texel = texel_size(self.desc.format)
+            .ok_or_else(|| Error::invalid(format!("copy into {}", self.desc.name), "a format parvo cannot size"))?;
+        for r in regions {
+            let (s, o, e) = (r.image_subresource, r.image_offset, r.image_extent);
+            let level = self.level_extent(s.mip_level.min(self.desc.mip_levels.saturating_sub(1)));
+            let inside =
+                |offset: i32, len: u32, limit: u32| offset >= 0 && offset as u64 + u64::from(len) <= u64::from(limit);
+            let bytes = u64::from(e.width)
+                * u64::from(e.height)
+                * u64::from(e.depth)
+                * u64::from(s.layer_count)
+                * u64::from(texel);
+            let fits = s.mip_level < self.desc.mip_levels
+                && u64::from(s.base_array_layer) + u64::from(s.layer_count) <= u64::from(self.desc.layers)
+                && inside(o.x, e.width, level.width)
+                && inside(o.y, e.height, level.height)
+                && inside(o.z, e.depth, level.depth)
+                && r.buffer_offset + bytes <= staging.size;
+            if !fits {
+                return Err(Error::invalid(
+                    format!("copy into {}", self.desc.name),
+                    format!(
+                        "region {r:?} lies outside level {} or the {}-byte staging buffer",
+                        s.mip_level, staging.size
+                    ),
+                ));
+            }
+        }
         if regions.is_empty() {
-            return;
+            return Ok(());
         }
         // SAFETY: `cmd` is recording, the image and buffer are live, the image is in
-        // TRANSFER_DST_OPTIMAL and the regions lie inside both (checked by the callers).
+        // TRANSFER_DST_OPTIMAL (the callers' barrier) and every region was checked above to lie
+        // inside both.
         unsafe {
             self.device.raw.cmd_copy_buffer_to_image(
                 cmd,
@@ -304,6 +339,7 @@ impl Image {
                 regions,
             )
         };
+        Ok(())
     }
 }
 
@@ -341,5 +377,53 @@ impl Drop for Image {
         if let Some(a) = self.allocation.take() {
             let _ = self.device.allocator().free(a);
         }
+    }
+}
+
+#[cfg(all(test, feature = "report"))]
+mod tests {
+    use ash::vk;
+    use gpu_allocator::MemoryLocation;
+
+    use super::{Image, ImageDesc};
+    use crate::measure::screenshot::{assert_clean, lavapipe};
+    use crate::vulkan::buffer::Buffer;
+
+    /// A region that would read past the staging buffer or write past the level is refused
+    /// before anything is recorded; one that fits is copied.
+    #[test]
+    fn copies_outside_the_level_or_the_buffer_are_errors() {
+        let device = lavapipe();
+        let usage = vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(&device, ImageDesc::new_2d("copy check", 8, 8, vk::Format::R8G8B8A8_UNORM, usage))
+            .expect("image");
+        let staging =
+            Buffer::new(&device, "copy check", 8 * 8 * 4, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)
+                .expect("buffer");
+        let region = |offset: u64, x: i32, width: u32| {
+            vk::BufferImageCopy::default()
+                .buffer_offset(offset)
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_offset(vk::Offset3D { x, y: 0, z: 0 })
+                .image_extent(vk::Extent3D { width, height: 8, depth: 1 })
+        };
+        let copy = |r: vk::BufferImageCopy| {
+            device.submit_once("copy check", |cmd| {
+                image.begin_copies(cmd);
+                image.copy_from_buffer(cmd, &staging, &[r])?;
+                image.copies_done_for_sampling(cmd);
+                Ok(())
+            })
+        };
+        let past_the_buffer = copy(region(4, 0, 8)).expect_err("4 bytes past the buffer's end");
+        assert!(past_the_buffer.to_string().contains("copy check"), "{past_the_buffer}");
+        assert!(copy(region(0, 1, 8)).is_err(), "one texel past the level's right edge");
+        copy(region(0, 0, 8)).expect("the whole level fits");
+        assert_clean(&device);
     }
 }
